@@ -11,7 +11,9 @@ two zero eigenvalues are the neutral lateral-position and heading integrators.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 
@@ -19,6 +21,7 @@ from roadtrain.errors import RoadtrainValidationError
 from roadtrain.models.layout import A_FZ, AI_DRIVEN, S_DRAG, S_ROLLING
 from roadtrain.models.one_track import OneTrackModel
 from roadtrain.models.one_track_equations import AXLE_OUT_SIZE, UNIT_OUT_SIZE
+from roadtrain.models.symbolic import parameter_vector, structure_key, symbolic_arrays
 from roadtrain.models.system import VehicleModel
 
 __all__ = ["Mode", "LinearModel", "linearise", "critical_speed"]
@@ -129,6 +132,47 @@ def _equilibrium_inputs(model: VehicleModel, speed: float) -> np.ndarray:
     return u
 
 
+#: The Jacobian Functions built so far, per (equations, structure, sizes): built once per model
+#: structure, evaluated with each combination's parameter vector.
+_JACOBIANS: dict[tuple[Any, str, int, int], Any] = {}
+
+
+def _jacobians(
+    equations: Callable[..., Any], arrays: tuple[np.ndarray, ...], n_states: int, n_inputs: int
+) -> Any:
+    """``(x, u, p) -> (df/dx, df/du, dy/dx, dy/du)``, a CasADi Function of ``equations`` for the
+    structure of ``arrays`` (:mod:`roadtrain.models.symbolic`), built once per structure.
+
+    ``y`` stacks the yaw rate and lateral acceleration of every unit (``unit_out`` columns 2
+    and 7 of the equations) and the articulation angles.
+    """
+    key = (equations, structure_key(arrays), n_states, n_inputs)
+    if key in _JACOBIANS:
+        return _JACOBIANS[key]
+    import casadi as ca
+
+    from roadtrain.backends import to_casadi
+
+    symbolic, p = symbolic_arrays(arrays)
+    n_units, n_axles = arrays[0].shape[0], arrays[2].shape[0]
+    x = ca.SX.sym("x", n_states)
+    u = ca.SX.sym("u", n_inputs)
+    unit_out = ca.SX.zeros(n_units, UNIT_OUT_SIZE)
+    axle_out = ca.SX.zeros(n_axles, AXLE_OUT_SIZE)
+    dx = to_casadi(equations)(x, u, *symbolic, unit_out, axle_out)
+    y = ca.vertcat(unit_out[:, 2], unit_out[:, 7], x[3 : 3 + n_units - 1])
+    function = ca.Function(
+        "linearisation",
+        [x, u, p],
+        [ca.jacobian(dx, x), ca.jacobian(dx, u), ca.jacobian(y, x), ca.jacobian(y, u)],
+        {"cse": True},
+    )
+    if len(_JACOBIANS) >= 32:
+        _JACOBIANS.pop(next(iter(_JACOBIANS)))
+    _JACOBIANS[key] = function
+    return function
+
+
 def linearise(model: VehicleModel, speed: float) -> LinearModel:
     """Linearise ``model`` about straight running at ``speed`` [m/s] (exact CasADi Jacobians).
 
@@ -136,10 +180,6 @@ def linearise(model: VehicleModel, speed: float) -> LinearModel:
     the one-track kernel signature and whose states start with the one-track states); the
     two-track model's roll states and roll rates are kept in the lateral subsystem.
     """
-    import casadi as ca
-
-    from roadtrain.backends import to_casadi
-
     capabilities = getattr(model, "capabilities", None)
     if capabilities is None or not capabilities.longitudinal_forces:
         raise RoadtrainValidationError(
@@ -151,20 +191,13 @@ def linearise(model: VehicleModel, speed: float) -> LinearModel:
         )
     n = model.n_units
     nq = model.nq
-    x = ca.SX.sym("x", model.n_states)
-    u = ca.SX.sym("u", model.n_inputs)
-    unit_out = ca.SX.zeros(n, UNIT_OUT_SIZE)
-    axle_out = ca.SX.zeros(model.packed.n_axles, AXLE_OUT_SIZE)
-    dx = to_casadi(model.equations)(x, u, *model.packed.arrays(), unit_out, axle_out)
-    y = ca.vertcat(unit_out[:, 2], unit_out[:, 7], x[3 : 3 + n - 1])
-    jac = ca.Function(
-        "linearisation",
-        [x, u],
-        [ca.jacobian(dx, x), ca.jacobian(dx, u), ca.jacobian(y, x), ca.jacobian(y, u)],
-    )
+    arrays = model.packed.arrays()
+    jac = _jacobians(model.equations, arrays, model.n_states, model.n_inputs)
     x0 = model.initial_state(speed)
     u0 = _equilibrium_inputs(model, speed)
-    a_full, b_full, c_full, d_full = (np.asarray(m) for m in jac(x0, u0))
+    a_full, b_full, c_full, d_full = (
+        np.asarray(m) for m in jac(x0, u0, parameter_vector(arrays))
+    )
     # X and vx_0 decouple at constant speed; everything else is the lateral/yaw(/roll) subsystem
     keep = [k for k in range(model.n_states) if k not in (0, nq)]
     steer = list(range(model.packed.n_steer))
