@@ -195,9 +195,7 @@ def linearise(model: VehicleModel, speed: float) -> LinearModel:
     jac = _jacobians(model.equations, arrays, model.n_states, model.n_inputs)
     x0 = model.initial_state(speed)
     u0 = _equilibrium_inputs(model, speed)
-    a_full, b_full, c_full, d_full = (
-        np.asarray(m) for m in jac(x0, u0, parameter_vector(arrays))
-    )
+    a_full, b_full, c_full, d_full = (np.asarray(m) for m in jac(x0, u0, parameter_vector(arrays)))
     # X and vx_0 decouple at constant speed; everything else is the lateral/yaw(/roll) subsystem
     keep = [k for k in range(model.n_states) if k not in (0, nq)]
     steer = list(range(model.packed.n_steer))
