@@ -143,31 +143,36 @@ def march(
         res[-1] = (vgx * nx + vgy * ny + gain * v * offset) / v
         return res, dx[:nq]
 
-    from scipy.linalg import lu_factor, lu_solve
-
     scale = np.array([1e-4, 1e2, *([1e-4 * v] * (n + 1))])
-    lu: Any = None
+    newton: Any = None
 
-    def factor(q: np.ndarray, w: np.ndarray) -> Any:
+    def factor(q: np.ndarray, w: np.ndarray) -> np.ndarray:
+        """The inverse of the finite-difference Jacobian of the residual (chord Newton: a
+        small dense matrix, reused over many steps, so the inverse is cheaper than LU solves)."""
         r0, _ = residual(q, w)
         jac = np.empty((n_unknown, n_unknown))
         for j in range(n_unknown):
             dw = w.copy()
             dw[j] += scale[j]
             jac[:, j] = (residual(q, dw)[0] - r0) / scale[j]
-        return lu_factor(jac)
+        try:
+            return np.linalg.inv(jac)
+        except np.linalg.LinAlgError as error:
+            raise ManoeuvreFailed(
+                "no quasi-static equilibrium of the one-track model at 1 km/h (singular Jacobian)"
+            ) from error
 
     def solve(q: np.ndarray, w: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        nonlocal lu
+        nonlocal newton
         for attempt in range(2):
-            if lu is None or attempt == 1:
-                lu = factor(q, w)
+            if newton is None or attempt == 1:
+                newton = factor(q, w)
             trial = w.copy()
             for _ in range(6):
                 res, qdot = residual(q, trial)
                 if float(np.max(np.abs(res))) < tolerance:
                     return trial, qdot
-                trial = trial - lu_solve(lu, res)
+                trial = trial - newton @ res
         raise ManoeuvreFailed("no quasi-static equilibrium of the one-track model at 1 km/h")
 
     # Adams-Bashforth 2 in distance (one equilibrium per step), linear predictor of the speeds
