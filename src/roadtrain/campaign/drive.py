@@ -384,22 +384,45 @@ def _kinematic_channels(
     return channels, units
 
 
+def _traffic_columns(result: Any, n: int) -> tuple[np.ndarray, np.ndarray]:
+    """Traffic boxes ``(n, m, 5)`` with one column per (road user, unit) over the whole drive
+    (NaN where that box is absent), and the road user id of each column.
+
+    The loop's object list changes order and membership from cycle to cycle; its per-cycle
+    ``(vehicle id, unit)`` keys (``DriveResult.traffic_keys``) place each box in its own column,
+    so an exported obstacle is one road user's unit throughout. Without keys (older results)
+    the columns follow the per-cycle order.
+    """
+    boxes = result.traffic_boxes
+    keys = getattr(result, "traffic_keys", ())
+    if len(keys) != len(boxes):
+        m = max((len(b) for b in boxes), default=0)
+        traffic = np.full((n, m, 5), np.nan)
+        for k, b in enumerate(boxes):
+            if len(b):
+                traffic[k, : len(b)] = b
+        return traffic, np.arange(m)
+    order = sorted({(int(v), int(u)) for kk in keys for v, u in kk})
+    column = {key: c for c, key in enumerate(order)}
+    traffic = np.full((n, len(order), 5), np.nan)
+    for k, (b, kk) in enumerate(zip(boxes, keys, strict=True)):
+        for row, (v, u) in zip(b, kk, strict=True):
+            traffic[k, column[(int(v), int(u))]] = row
+    return traffic, np.array([v for v, _ in order], dtype=np.int64)
+
+
 def tsp_record(result: Any, samples: Any, name: str, *, max_points: int = 25) -> DriveRecord:
     """A :class:`DriveRecord` of a drive of the traffic situation prediction loop.
 
     ``result`` is a ``roadtrain.tsp.loop.DriveResult`` (per cycle: unit boxes, the road users'
     boxes, the candidates' predicted paths of unit 0 and the cycle log with each candidate's
     feasibility and the choice); ``samples`` the scenario's ``RoadSamples`` (lane lines).
-    Accelerations are differentiated from the boxes (:func:`_kinematic_channels`). Traffic boxes
-    are in the loop's object-list order per cycle (no identities across cycles).
+    Accelerations are differentiated from the boxes (:func:`_kinematic_channels`). Each traffic
+    column is one unit of one road user for the whole drive (:func:`_traffic_columns`).
     """
     time = np.asarray(result.times, float)
     n = len(time)
-    m = max((len(b) for b in result.traffic_boxes), default=0)
-    traffic = np.full((n, m, 5), np.nan)
-    for k, b in enumerate(result.traffic_boxes):
-        if len(b):
-            traffic[k, : len(b)] = b
+    traffic, traffic_ids = _traffic_columns(result, n)
     by_cycle: list[list[dict[str, Any]]] = []
     last_time = None
     for row in result.log:
@@ -441,7 +464,7 @@ def tsp_record(result: Any, samples: Any, name: str, *, max_points: int = 25) ->
         time=time,
         subject=np.asarray(result.unit_boxes, float),
         traffic=traffic,
-        traffic_ids=np.arange(m),
+        traffic_ids=traffic_ids,
         candidates=candidates,
         candidate_names=names,
         feasible=feasible,

@@ -92,6 +92,9 @@ class DriveResult:
     stage_seconds: dict[str, FloatArray]
     unit_boxes: FloatArray = field(default_factory=lambda: np.zeros((0, 0, 5)))
     traffic_boxes: tuple[FloatArray, ...] = ()
+    #: Per cycle, ``(vehicle id, unit)`` of each row of :attr:`traffic_boxes` (``(m, 2)`` ints):
+    #: the identity of a road user's box across cycles.
+    traffic_keys: tuple[NDArray[np.int64], ...] = ()
     predicted_paths: tuple[FloatArray, ...] = ()
 
     @property
@@ -272,6 +275,7 @@ class DriveLoop:
         log: list[dict[str, Any]] = []
         all_boxes: list[FloatArray] = []
         all_traffic: list[FloatArray] = []
+        all_keys: list[NDArray[np.int64]] = []
         paths: list[FloatArray] = []
         previous: Manoeuvre | None = None
         x1 = self.measured()
@@ -341,6 +345,7 @@ class DriveLoop:
             violating.append(result.choice.violating)
             all_boxes.append(boxes)
             all_traffic.append(users_now)
+            all_keys.append(np.stack([objs.vehicle_id, objs.unit], axis=1).astype(np.int64))
             paths.append(result.boxes[:, :, 0, :2].copy())
             for rec in result.summary():
                 log.append({"time": now, **rec})
@@ -361,6 +366,7 @@ class DriveLoop:
             stage_seconds={k: np.array(v) for k, v in stages.items()},
             unit_boxes=np.array(all_boxes),
             traffic_boxes=tuple(all_traffic),
+            traffic_keys=tuple(all_keys),
             predicted_paths=tuple(paths),
         )
 

@@ -72,3 +72,37 @@ def test_tsp_record_takes_the_choice_and_feasibility_from_the_cycle_log() -> Non
     assert record.traffic[2, 1, 0] != record.traffic[2, 1, 0]  # padding is NaN
     # lane lines: left edge, the line between the lanes, right edge (d = 0, -3.5, -7)
     assert [line[0, 1] for line in record.lane_lines] == pytest.approx([0.0, -3.5, -7.0])
+
+
+def test_tsp_record_keeps_each_road_users_box_in_one_column_across_cycles() -> None:
+    """The object list reorders and drops users between cycles; each (user, unit) keeps its own
+    column, so an exported obstacle is the same road user throughout."""
+    t, boxes = circle(n=3)
+    car7 = [[10.0 + k, 0.0, 0.0, 4.5, 1.8] for k in range(3)]
+    truck3 = [[50.0 + k, 3.5, 0.0, 8.0, 2.55] for k in range(3)]  # unit 0 only
+    result = SimpleNamespace(
+        times=t,
+        unit_boxes=boxes,
+        traffic_boxes=(
+            np.array([car7[0], truck3[0]]),
+            np.array([truck3[1], car7[1]]),  # reordered
+            np.array([truck3[2]]),  # car 7 gone
+        ),
+        traffic_keys=(
+            np.array([[7, 0], [3, 0]]),
+            np.array([[3, 0], [7, 0]]),
+            np.array([[3, 0]]),
+        ),
+        predicted_paths=(np.zeros((0, 2, 2)),) * 3,
+        log=[],
+        summary=lambda: {"manoeuvres": [], "min_gap_m": 5.0},
+    )
+    samples = SimpleNamespace(
+        x=np.array([0.0, 100.0]), y=np.zeros(2), heading=np.zeros(2),
+        centre=np.array([[-1.75, -1.75]]), width=np.array([[3.5, 3.5]]), lane_ids=(-1,),
+    )  # fmt: skip
+    record = tsp_record(result, samples, "t")
+    assert record.traffic_ids.tolist() == [3, 7]
+    assert record.traffic[:, 0, 0].tolist() == [50.0, 51.0, 52.0]  # truck 3 throughout
+    assert record.traffic[:2, 1, 0].tolist() == [10.0, 11.0]  # car 7, then absent
+    assert np.isnan(record.traffic[2, 1]).all()
