@@ -6,7 +6,16 @@ message names *where* (file and field), *what* (the offending value) and *why* (
 
 from __future__ import annotations
 
-__all__ = ["RoadtrainError", "RoadtrainValidationError", "RoadtrainOutputError"]
+import importlib
+from types import ModuleType
+
+__all__ = [
+    "RoadtrainError",
+    "RoadtrainValidationError",
+    "RoadtrainOutputError",
+    "MissingExtraError",
+    "require_extra",
+]
 
 
 class RoadtrainError(Exception):
@@ -57,3 +66,35 @@ class RoadtrainOutputError(RoadtrainError, OSError):
 
     def __str__(self) -> str:
         return f"{self.path}: cannot be written: {self.reason}"
+
+
+class MissingExtraError(RoadtrainError, ImportError):
+    """An optional part of roadtrain was asked for but its extra is not installed.
+
+    Also an ``ImportError``, so code that probes for optional packages keeps working.
+    """
+
+
+def require_extra(module: str, extra: str, purpose: str) -> ModuleType:
+    """Import ``module`` (a dependency of the extra ``extra``) or say how to install it.
+
+    Parameters
+    ----------
+    module
+        Module to import, e.g. ``"matplotlib"``.
+    extra
+        roadtrain's extra that brings it, e.g. ``"plots"``.
+    purpose
+        What needed it, e.g. ``"roadtrain simulate --plot"``.
+
+    Raises
+    ------
+    MissingExtraError
+        Naming the module, what needed it and the install command.
+    """
+    try:
+        return importlib.import_module(module)
+    except ImportError as error:
+        raise MissingExtraError(
+            f"{purpose} needs {module}, which is not installed: pip install 'roadtrain[{extra}]'"
+        ) from error

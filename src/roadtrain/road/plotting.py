@@ -7,6 +7,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from roadtrain.errors import require_extra
 from roadtrain.road.lanes import LaneKind, Marking, MarkingType
 
 if TYPE_CHECKING:
@@ -46,6 +47,7 @@ def plot_road(
     matplotlib.axes.Axes
         The axes drawn into (equal aspect, metres).
     """
+    require_extra("matplotlib", "plots", "plotting a road")
     import matplotlib.pyplot as plt
 
     if ax is None:

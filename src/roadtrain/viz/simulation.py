@@ -11,6 +11,7 @@ from typing import Any
 
 import numpy as np
 
+from roadtrain.errors import require_extra
 from roadtrain.files import save_figure_atomic
 
 __all__ = ["plot_result"]
@@ -35,6 +36,7 @@ def _label(text: object) -> str:
 def plot_result(result: Any, path: str | Path | None = None) -> Any:
     """Overview of a run: paths of every axle, lateral acceleration and yaw rate of each unit,
     articulation angles. Writes ``path`` (PNG/SVG/PDF by suffix) if given; returns the figure."""
+    require_extra("matplotlib", "plots", "plotting a simulation result")
     from matplotlib.figure import Figure
 
     n = result.n_units
