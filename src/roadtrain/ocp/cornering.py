@@ -31,6 +31,7 @@ from roadtrain.models import OneTrackModel
 from roadtrain.ocp.adapter import VehicleAdapter
 from roadtrain.ocp.road_frame import RoadFrame
 from roadtrain.ocp.spatial import SpatialModel
+from roadtrain.ocp.structured import StageFunctions, StructuredNlp, layout
 from roadtrain.quantities import check_nonnegative, check_positive, quantity
 from roadtrain.road import Road
 
@@ -288,6 +289,7 @@ class CorneringProblem:
         lane_id: int = -1,
         expand: bool = False,
         hessian: Hessian | None = None,
+        structured: bool = True,
     ) -> None:
         import casadi as ca
 
@@ -308,45 +310,70 @@ class CorneringProblem:
         ds = length / n
         self.scale_z = self._state_scale()
         self.scale_w = np.array([0.05, 1.0])
-        zs = ca.MX.sym("z", sp.nz, n + 1)
-        ws = ca.MX.sym("w", sp.nw, n)
-        weights = ca.MX.sym("weights", N_WEIGHTS)
-        vref = ca.MX.sym("vref", 1, n + 1)
         fr = self.frame
-        cd = ca.MX.sym("cd", fr.n_interval_coefficients, n + 1)
-        cp = ca.MX.sym("cp", fr.n_node_coefficients, n + 1)
         self.road_parameters = np.concatenate(
             [
                 fr.interval_coefficients(self.station, ds).T.ravel(order="F"),
                 fr.node_coefficients(self.station).T.ravel(order="F"),
             ]
         )
-        z = zs * ca.DM(self.scale_z)
-        w = ws * ca.DM(self.scale_w)
-        shoot = sp.shooting(o.substeps).map(n)
-        zf = shoot(z[:, :n], w, cd[:, :n], ds)
-        defects = (zf - z[:, 1:]) / ca.DM(self.scale_z)
-        w_nodes = ca.horzcat(w, w[:, n - 1])
-        path = sp.path.map(n + 1)(z, w_nodes, cd, cp)
-        t_f = z[sp.i_t, n] - z[sp.i_t, 0]
-        # cost integrals by the trapezoidal rule on the nodes (time steps from the time state)
-        # (each interval's own control at both of its ends)
-        integrand_map = sp.integrands.map(n)
-        at_start = integrand_map(z[:, :n], w, cd[:, :n], cp[:, :n], vref[:, :n])
-        at_end = integrand_map(z[:, 1:], w, cd[:, 1:], cp[:, 1:], vref[:, 1:])
-        dt = z[sp.i_t, 1:] - z[sp.i_t, :n]
-        q_sum = ca.mtimes(0.5 * (at_start + at_end), dt.T)
-        cost = weights[0] * t_f + ca.dot(weights[1:], q_sum)
+        ncd, ncp = fr.n_interval_coefficients, fr.n_node_coefficients
+        nx = sp.nz * (n + 1) + sp.nw * n
+        x = ca.MX.sym("x", nx)
+        p = ca.MX.sym("p", N_WEIGHTS + (ncd + ncp + 1) * (n + 1))
+        zs = ca.reshape(x[: sp.nz * (n + 1)], sp.nz, n + 1)
+        ws = ca.reshape(x[sp.nz * (n + 1) :], sp.nw, n)
+        weights = p[:N_WEIGHTS]
+        i0 = N_WEIGHTS
+        cd = ca.reshape(p[i0 : i0 + ncd * (n + 1)], ncd, n + 1)
+        i0 += ncd * (n + 1)
+        cp = ca.reshape(p[i0 : i0 + ncp * (n + 1)], ncp, n + 1)
+        i0 += ncp * (n + 1)
+        vref = ca.reshape(p[i0:], 1, n + 1)
         self._n_defect = sp.nz * n
-        g = ca.vertcat(ca.vec(defects), ca.vec(path))
-        x = ca.vertcat(ca.vec(zs), ca.vec(ws))
-        self.nx = int(x.shape[0])
-        nlp: dict[str, Any] = {
-            "x": x,
-            "f": cost,
-            "g": g,
-            "p": ca.vertcat(weights, ca.vec(cd), ca.vec(cp), ca.vec(vref)),
-        }
+        self.nx = nx
+        self.structured = structured and hessian != Hessian.LIMITED_MEMORY
+        solver_options: dict[str, Any] = {"print_time": False}
+        if self.structured:
+            stages = StageFunctions(sp, o.substeps, self.scale_z, self.scale_w, N_WEIGHTS)
+            self.stages = stages
+            stage_q = ca.vertcat(
+                ca.repmat(weights, 1, n),
+                cd[:, :n],
+                cp[:, :n],
+                cd[:, 1:],
+                cp[:, 1:],
+                vref[:, :n],
+                vref[:, 1:],
+                ca.DM.ones(1, n) * ds,
+            )
+            term_q = ca.vertcat(cd[:, n], cp[:, n])
+            nlp_s = StructuredNlp(
+                stages, layout(sp.nz, sp.nw, sp.n_path, n), n, x, p, stage_q, term_q
+            )
+            self.nlp = nlp_s
+            cost, g = nlp_s.f, nlp_s.g
+            solver_options.update(nlp_s.options())
+        else:
+            z = zs * ca.DM(self.scale_z)
+            w = ws * ca.DM(self.scale_w)
+            shoot = sp.shooting(o.substeps).map(n)
+            zf = shoot(z[:, :n], w, cd[:, :n], ds)
+            defects = (zf - z[:, 1:]) / ca.DM(self.scale_z)
+            w_nodes = ca.horzcat(w, w[:, n - 1])
+            path = sp.path.map(n + 1)(z, w_nodes, cd, cp)
+            t_f = z[sp.i_t, n] - z[sp.i_t, 0]
+            # cost integrals by the trapezoidal rule on the nodes (time steps from the time
+            # state; each interval's own control at both of its ends)
+            integrand_map = sp.integrands.map(n)
+            at_start = integrand_map(z[:, :n], w, cd[:, :n], cp[:, :n], vref[:, :n])
+            at_end = integrand_map(z[:, 1:], w, cd[:, 1:], cp[:, 1:], vref[:, 1:])
+            dt = z[sp.i_t, 1:] - z[sp.i_t, :n]
+            q_sum = ca.mtimes(0.5 * (at_start + at_end), dt.T)
+            cost = weights[0] * t_f + ca.dot(weights[1:], q_sum)
+            g = ca.vertcat(ca.vec(defects), ca.vec(path))
+            solver_options["expand"] = expand
+        nlp: dict[str, Any] = {"x": x, "f": cost, "g": g, "p": p}
         ipopt: dict[str, Any] = {
             "tol": o.tolerance,
             "max_iter": o.max_iterations,
@@ -356,9 +383,8 @@ class CorneringProblem:
         }
         if hessian == Hessian.LIMITED_MEMORY:
             ipopt["hessian_approximation"] = "limited-memory"
-        self.solver = ca.nlpsol(
-            "cornering", "ipopt", nlp, {"ipopt": ipopt, "print_time": False, "expand": expand}
-        )  # type: ignore[arg-type]
+        solver_options["ipopt"] = ipopt
+        self.solver = ca.nlpsol("cornering", "ipopt", nlp, solver_options)  # type: ignore[arg-type]
         self.outputs_map = sp.outputs.map(n + 1)
         self._cd = fr.interval_coefficients(self.station, ds).T
         self._cp = fr.node_coefficients(self.station).T
@@ -458,6 +484,48 @@ class CorneringProblem:
         0), ``speed_reference`` gives ``v_ref`` [m/s] per node for the speed-tracking term.
         Both serve the receding-horizon use (:mod:`roadtrain.ocp.mpc`).
         """
+        weights, x0, p, bounds = self.nlp_inputs(
+            objective,
+            limits=limits,
+            guess=guess,
+            start=start,
+            start_state=start_state,
+            speed_reference=speed_reference,
+        )
+        limits = limits or Limits()
+        started = time.perf_counter()
+        sol = self.solver(x0=x0, p=p, **bounds)
+        elapsed = time.perf_counter() - started
+        st = self.solver.stats()
+        stats = SolverStats(
+            success=bool(st["success"]),
+            status=str(st["return_status"]),
+            iterations=int(st.get("iter_count", -1)),
+            solve_time=elapsed,
+            objective=float(sol["f"]),
+        )
+        if not stats.success:
+            raise OptimisationFailed(
+                f"IPOPT did not converge for {weights}: {stats.status} after "
+                f"{stats.iterations} iterations ({elapsed:.2f} s); infeasible limits or too "
+                "coarse a grid are the usual causes",
+                stats,
+            )
+        z, w = self.unpack(np.asarray(sol["x"]).ravel())
+        return self._solution(weights, z, w, stats, limits)
+
+    def nlp_inputs(
+        self,
+        objective: Objective | ObjectiveWeights,
+        *,
+        limits: Limits | None = None,
+        guess: CorneringSolution | None = None,
+        start: float | None = None,
+        start_state: np.ndarray | None = None,
+        speed_reference: np.ndarray | None = None,
+    ) -> tuple[ObjectiveWeights, np.ndarray, np.ndarray, dict[str, np.ndarray]]:
+        """Weights, scaled initial guess, parameter vector and bounds of one solve (the
+        arguments as for :meth:`solve`)."""
         if isinstance(objective, Objective):
             weights = objective.weights()
         elif isinstance(objective, ObjectiveWeights):
@@ -489,29 +557,15 @@ class CorneringProblem:
             z0[sp.i_t] = 0.0
             bounds["lbx"][: sp.nz] = bounds["ubx"][: sp.nz] = z0 / self.scale_z
         p = np.concatenate([weights.vector(), self.road_parameters, vref])
-        started = time.perf_counter()
-        sol = self.solver(x0=x0, p=p, **bounds)
-        elapsed = time.perf_counter() - started
-        st = self.solver.stats()
-        stats = SolverStats(
-            success=bool(st["success"]),
-            status=str(st["return_status"]),
-            iterations=int(st.get("iter_count", -1)),
-            solve_time=elapsed,
-            objective=float(sol["f"]),
-        )
-        if not stats.success:
-            raise OptimisationFailed(
-                f"IPOPT did not converge for {weights}: {stats.status} after "
-                f"{stats.iterations} iterations ({elapsed:.2f} s); infeasible limits or too "
-                "coarse a grid are the usual causes",
-                stats,
-            )
-        xv = np.asarray(sol["x"]).ravel()
+        return weights, x0, p, bounds
+
+    def unpack(self, xv: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """States ``(nz, N+1)`` and controls ``(nw, N)`` in SI from a scaled NLP vector."""
+        sp, n = self.spatial, self.options.intervals
         nzv = sp.nz * (n + 1)
         z = xv[:nzv].reshape((sp.nz, n + 1), order="F") * self.scale_z[:, None]
         w = xv[nzv:].reshape((sp.nw, n), order="F") * self.scale_w[:, None]
-        return self._solution(weights, z, w, stats, limits)
+        return z, w
 
     def _move(self, start: float) -> None:
         """Put the grid at ``start`` (recomputes the road parameters)."""

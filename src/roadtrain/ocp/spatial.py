@@ -150,19 +150,14 @@ class SpatialModel:
         vref = ca.SX.sym("vref")
         centre = 0.5 * (node_lane(cp, 0.0)[0] + node_lane(cp, 0.0)[1])
         self.n_integrands = 6
+        roots = [acc0, jerk0, w[0], w[1], n - centre, vx - vref]
+        self.integrand_roots = ca.Function(
+            "integrand_roots", [z, w, cd, cp, vref], [ca.vertcat(*roots)]
+        )
         self.integrands = ca.Function(
             "integrands",
             [z, w, cd, cp, vref],
-            [
-                ca.vertcat(
-                    ca.sumsqr(acc0),
-                    ca.sumsqr(jerk0),
-                    w[0] ** 2,
-                    w[1] ** 2,
-                    (n - centre) ** 2,
-                    (vx - vref) ** 2,
-                )
-            ],
+            [ca.vertcat(*[ca.sumsqr(r) for r in roots])],
         )
 
         sizes = [

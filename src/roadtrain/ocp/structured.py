@@ -1,0 +1,277 @@
+"""Stage-wise derivatives of the multiple-shooting NLP, assembled into IPOPT's sparse matrices.
+
+The cornering NLP is a chain of stages: stage ``k`` couples the scaled node state ``z_k``, the
+interval's control ``w_k`` and the next node state ``z_{k+1}`` (``2 nz + nw`` numbers) through
+its cost (trapezoidal integrands and the time step), its shooting defect and the path
+constraints of node ``k``; a terminal stage holds the path constraints of the last node. So the
+Jacobian of the constraints is block-banded and the Hessian of the Lagrangian is block
+tridiagonal with dense ``(2 nz + nw)``-square blocks.
+
+CasADi's automatic derivatives of the ``MX`` graph (``Function.map`` of the shooting and path
+functions) treat the NLP as one function: the exact Hessian is found by colouring the whole
+``974``-variable problem and sweeping the ``MX`` graph once per colour, ~2 s per Hessian for the
+300 m, 60-interval problem (measured, 16 calls: 36 s of a 48 s solve). Here the derivatives are
+taken once, symbolically, of one stage (``SX``: gradient, dense Jacobian, upper triangle of
+``sigma * cost + lambda . g``), evaluated for all stages by ``Function.map`` and scattered into
+the global sparse patterns by constant 0/1 matrices (overlapping Hessian entries of neighbouring
+stages summed). The values are the exact derivatives of the same NLP, so IPOPT follows the same
+iterates; only the cost of the evaluations changes (:mod:`benchmarks.bench_ocp`).
+
+The Gauss-Newton variant (:meth:`StageFunctions.gauss_newton`) writes the stage cost as
+``w_t dt + |r|^2`` with residuals ``r`` (square roots of the weighted integrand terms times half
+the time step) and returns the full block ``2 J_r^T J_r``: positive semi-definite, the Hessian used by the
+real-time iteration (:mod:`roadtrain.ocp.rti`).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from roadtrain.ocp.spatial import SpatialModel
+
+__all__ = ["StageFunctions", "StageLayout", "scatter_matrix"]
+
+
+@dataclass(frozen=True)
+class StageLayout:
+    """Where stage ``k``'s inputs and constraints sit in the global NLP vectors.
+
+    ``stage_vars`` is ``(2 nz + nw, N)``: global indices of ``[z_k, w_k, z_{k+1}]``;
+    ``term_vars`` ``(nz + nw,)``: of ``[z_N, w_{N-1}]``; ``stage_rows`` ``(nz + n_path, N)``:
+    global constraint rows of ``[defect_k, path_k]``; ``term_rows`` ``(n_path,)``: of
+    ``path_N``.
+    """
+
+    stage_vars: np.ndarray
+    term_vars: np.ndarray
+    stage_rows: np.ndarray
+    term_rows: np.ndarray
+    nx: int
+    ng: int
+
+
+def layout(nz: int, nw: int, n_path: int, n: int) -> StageLayout:
+    """The layout of ``x = [vec(z) (nz, N+1), vec(w) (nw, N)]`` and
+    ``g = [vec(defects) (nz, N), vec(path) (n_path, N+1)]`` (column-major)."""
+    k = np.arange(n)
+    zi = np.arange(nz)[:, None]
+    wi = np.arange(nw)[:, None]
+    z_k = k * nz + zi
+    z_next = (k + 1) * nz + zi
+    w_k = nz * (n + 1) + k * nw + wi
+    stage_vars = np.vstack([z_k, w_k, z_next])
+    term_vars = np.concatenate(
+        [n * nz + np.arange(nz), nz * (n + 1) + (n - 1) * nw + np.arange(nw)]
+    )
+    pi = np.arange(n_path)[:, None]
+    stage_rows = np.vstack([k * nz + zi, nz * n + k * n_path + pi])
+    term_rows = nz * n + n * n_path + np.arange(n_path)
+    return StageLayout(
+        stage_vars=stage_vars,
+        term_vars=term_vars,
+        stage_rows=stage_rows,
+        term_rows=term_rows,
+        nx=nz * (n + 1) + nw * n,
+        ng=nz * n + n_path * (n + 1),
+    )
+
+
+def scatter_matrix(rows: np.ndarray, cols: np.ndarray, nrow: int, ncol: int) -> tuple[Any, Any]:
+    """Global sparsity of the triplets ``(rows, cols)`` and the 0/1 matrix ``M`` that sums the
+    triplet values into its nonzeros (``nz_global = M @ values``, duplicates added)."""
+    import casadi as ca
+
+    key = np.asarray(cols, dtype=np.int64) * nrow + np.asarray(rows, dtype=np.int64)
+    unique, target = np.unique(key, return_inverse=True)
+    sparsity = ca.Sparsity.triplet(
+        nrow, ncol, [int(v) for v in unique % nrow], [int(v) for v in unique // nrow]
+    )
+    m = ca.DM(
+        ca.Sparsity.triplet(len(unique), len(key), [int(v) for v in target], list(range(len(key)))),
+        1.0,
+    )
+    return sparsity, m
+
+
+class StageFunctions:
+    """The stage and terminal functions of the cornering NLP and their derivatives (``SX``).
+
+    Stage parameters ``q_k = [weights, cd_k, cp_k, cd_{k+1}, cp_{k+1}, vref_k, vref_{k+1},
+    ds]``; terminal parameters ``[cd_N, cp_N]``. Inputs are the scaled variables.
+    """
+
+    def __init__(
+        self,
+        spatial: SpatialModel,
+        substeps: int,
+        scale_z: np.ndarray,
+        scale_w: np.ndarray,
+        n_weights: int,
+    ) -> None:
+        import casadi as ca
+
+        sp = spatial
+        nz, nw = sp.nz, sp.nw
+        ncd, ncp = sp.frame.n_interval_coefficients, sp.frame.n_node_coefficients
+        self.nz, self.nw, self.n_path = nz, nw, sp.n_path
+        self.na = 2 * nz + nw
+        a = ca.SX.sym("a", self.na)
+        weights = ca.SX.sym("weights", n_weights)
+        cd0, cp0 = ca.SX.sym("cd0", ncd), ca.SX.sym("cp0", ncp)
+        cd1, cp1 = ca.SX.sym("cd1", ncd), ca.SX.sym("cp1", ncp)
+        v0, v1, ds = ca.SX.sym("v0"), ca.SX.sym("v1"), ca.SX.sym("ds")
+        q = ca.vertcat(weights, cd0, cp0, cd1, cp1, v0, v1, ds)
+        self.nq = int(q.shape[0])
+        sz, sw = ca.DM(scale_z), ca.DM(scale_w)
+        z0 = a[:nz] * sz
+        w = a[nz : nz + nw] * sw
+        z1 = a[nz + nw :] * sz
+        shoot = sp.shooting(substeps)
+        defect = (shoot(z0, w, cd0, ds) - z1) / sz
+        path0 = sp.path(z0, w, cd0, cp0)
+        i0 = sp.integrands(z0, w, cd0, cp0, v0)
+        i1 = sp.integrands(z1, w, cd1, cp1, v1)
+        dt = z1[sp.i_t] - z0[sp.i_t]
+        cost = weights[0] * dt + ca.dot(weights[1:], 0.5 * (i0 + i1)) * dt
+        g = ca.vertcat(defect, path0)
+        sigma = ca.SX.sym("sigma")
+        lam = ca.SX.sym("lam", nz + sp.n_path)
+        grad = ca.gradient(cost, a)
+        jac = ca.jacobian(g, a)
+        hess = ca.triu(ca.hessian(sigma * cost + ca.dot(lam, g), a)[0])
+        # Gauss-Newton: cost = w_t dt + |r|^2, r = sqrt(w_i dt / 2) * (terms at both ends)
+        # (the integrands are squares; their roots come from the same expressions)
+        r0 = _roots(sp, z0, w, cd0, cp0, v0)
+        r1 = _roots(sp, z1, w, cd1, cp1, v1)
+        # (sqrt of the weight apart from sqrt of the time step: a zero weight has no derivative)
+        wr = ca.vertcat(
+            *[ca.sqrt(weights[1 + i]) * ca.DM.ones(m) for i, m in enumerate(_ROOT_SIZES)]
+        )
+        root_dt = ca.sqrt(0.5 * ca.fmax(dt, 1e-6))
+        res = ca.vertcat(wr * root_dt * r0, wr * root_dt * r1)
+        jr = ca.jacobian(res, a)
+        gn = 2.0 * ca.mtimes(jr.T, jr)
+        self.jac_sparsity = jac.sparsity()
+        self.hess_sparsity = hess.sparsity()
+        self.gn_sparsity = gn.sparsity()
+        nzs = ca.vertcat
+        self.eval = ca.Function("stage", [a, q], [cost, g])
+        self.gradient = ca.Function("stage_grad", [a, q], [cost, grad])
+        self.jacobian = ca.Function("stage_jac", [a, q], [g, nzs(*jac.nonzeros())])
+        self.hessian = ca.Function("stage_hess", [a, q, sigma, lam], [nzs(*hess.nonzeros())])
+        self.gauss_newton = ca.Function("stage_gn", [a, q], [nzs(*gn.nonzeros())])
+        self.residual_check = ca.Function("stage_res", [a, q], [weights[0] * dt + ca.sumsqr(res)])
+        # terminal stage: path constraints of the last node with the last interval's control
+        b = ca.SX.sym("b", nz + nw)
+        qt = ca.vertcat(cd1, cp1)
+        zt = b[:nz] * sz
+        wt = b[nz:] * sw
+        path_t = sp.path(zt, wt, cd1, cp1)
+        jac_t = ca.jacobian(path_t, b)
+        lam_t = ca.SX.sym("lam_t", sp.n_path)
+        hess_t = ca.triu(ca.hessian(ca.dot(lam_t, path_t), b)[0])
+        self.nb = nz + nw
+        self.nqt = int(qt.shape[0])
+        self.term_jac_sparsity = jac_t.sparsity()
+        self.term_hess_sparsity = hess_t.sparsity()
+        self.term_eval = ca.Function("term", [b, qt], [path_t])
+        self.term_jacobian = ca.Function("term_jac", [b, qt], [path_t, nzs(*jac_t.nonzeros())])
+        self.term_hessian = ca.Function("term_hess", [b, qt, lam_t], [nzs(*hess_t.nonzeros())])
+
+
+#: Sizes of the root terms of the integrands (|a_f|, |j_f|, steer rate, jerk request, offset,
+#: speed error), in the order of :attr:`SpatialModel.integrands`.
+_ROOT_SIZES = (2, 2, 1, 1, 1, 1)
+
+
+def _roots(sp: SpatialModel, z: Any, w: Any, cd: Any, cp: Any, vref: Any) -> Any:
+    """The terms whose squares make :attr:`SpatialModel.integrands` (same order)."""
+    return sp.integrand_roots(z, w, cd, cp, vref)
+
+
+class StructuredNlp:
+    """Global NLP functions (``f``, ``g``, ``grad_f``, ``jac_g``, ``hess_lag``) from the stages.
+
+    ``stage_inputs(x)`` and ``stage_parameters(p)`` are ``MX`` maps from the global vectors;
+    :meth:`options` gives the ``nlpsol`` options that install the structured derivatives.
+    """
+
+    def __init__(
+        self,
+        stages: StageFunctions,
+        lay: StageLayout,
+        n: int,
+        x: Any,
+        p: Any,
+        stage_q: Any,
+        term_q: Any,
+    ) -> None:
+        import casadi as ca
+
+        self.stages, self.layout, self.n = stages, lay, n
+        st = stages
+        a = ca.reshape(x[[int(i) for i in lay.stage_vars.ravel(order="F")]], st.na, n)
+        b = x[[int(i) for i in lay.term_vars]]
+        ev = st.eval.map(n)
+        cost, gs = ev(a, stage_q)
+        gt = st.term_eval(b, term_q)
+        nz = st.nz
+        self.f = ca.sum2(cost)
+        self.g = ca.vertcat(ca.vec(gs[:nz, :]), ca.vec(gs[nz:, :]), gt)
+        self.x, self.p = x, p
+        # gradient: stage gradients summed into x
+        grad_rows = lay.stage_vars.ravel(order="F")
+        sp_grad, m_grad = scatter_matrix(grad_rows, np.zeros_like(grad_rows), lay.nx, 1)
+        _, gr = st.gradient.map(n)(a, stage_q)
+        _, jnz = st.jacobian.map(n)(a, stage_q)
+        grad = ca.MX(sp_grad, ca.mtimes(ca.MX(m_grad), ca.vec(gr)))
+        self.grad_f = ca.Function(
+            "nlp_grad_f", [x, p], [self.f, ca.densify(grad)], ["x", "p"], ["f", "grad"]
+        )
+        # Jacobian of the constraints: each stage's rows are its own
+        r_loc, c_loc = st.jac_sparsity.get_triplet()
+        rt_loc, ct_loc = st.term_jac_sparsity.get_triplet()
+        rows = np.concatenate(
+            [lay.stage_rows[r_loc, k] for k in range(n)] + [lay.term_rows[rt_loc]]
+        )
+        cols = np.concatenate(
+            [lay.stage_vars[c_loc, k] for k in range(n)] + [lay.term_vars[ct_loc]]
+        )
+        sp_jac, m_jac = scatter_matrix(rows, cols, lay.ng, lay.nx)
+        _, jtnz = st.term_jacobian(b, term_q)
+        jac_g = ca.MX(sp_jac, ca.mtimes(ca.MX(m_jac), ca.vertcat(ca.vec(jnz), jtnz)))
+        self.jac_g = ca.Function("nlp_jac_g", [x, p], [self.g, jac_g], ["x", "p"], ["g", "jac"])
+        self.jac_sparsity = sp_jac
+        # Hessian of the Lagrangian: upper triangle, neighbouring stages' blocks summed
+        lam_f = ca.MX.sym("lam_f")
+        lam_g = ca.MX.sym("lam_g", lay.ng)
+        lam = ca.reshape(
+            lam_g[[int(i) for i in lay.stage_rows.ravel(order="F")]], nz + st.n_path, n
+        )
+        lam_t = lam_g[[int(i) for i in lay.term_rows]]
+        hnz = st.hessian.map(n)(a, stage_q, ca.repmat(lam_f, 1, n), lam)
+        htnz = st.term_hessian(b, term_q, lam_t)
+        self.hessian_sparsity, self._m_hess = self._triu(st.hess_sparsity, st.term_hess_sparsity)
+        hess = ca.MX(
+            self.hessian_sparsity, ca.mtimes(ca.MX(self._m_hess), ca.vertcat(ca.vec(hnz), htnz))
+        )
+        self.hess_lag = ca.Function(
+            "nlp_hess_l", [x, p, lam_f, lam_g], [hess], ["x", "p", "lam_f", "lam_g"], ["hess"]
+        )
+        self.a, self.b = a, b
+        self.stage_q, self.term_q = stage_q, term_q
+
+    def _triu(self, stage_sp: Any, term_sp: Any) -> tuple[Any, Any]:
+        lay, n = self.layout, self.n
+        r_loc, c_loc = stage_sp.get_triplet()
+        rt_loc, ct_loc = term_sp.get_triplet()
+        gi = np.concatenate([lay.stage_vars[r_loc, k] for k in range(n)] + [lay.term_vars[rt_loc]])
+        gj = np.concatenate([lay.stage_vars[c_loc, k] for k in range(n)] + [lay.term_vars[ct_loc]])
+        return scatter_matrix(np.minimum(gi, gj), np.maximum(gi, gj), lay.nx, lay.nx)
+
+    def options(self) -> dict[str, Any]:
+        """``nlpsol`` options installing the structured derivatives."""
+        return {"grad_f": self.grad_f, "jac_g": self.jac_g, "hess_lag": self.hess_lag}
