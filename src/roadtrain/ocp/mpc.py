@@ -12,19 +12,26 @@ Speed profile: the cruise speed, capped in curves at ``sqrt(a_y,comfort / |kappa
 approached with at most ``comfort_deceleration``: ``v_ref(s) = min_{s' >= s}
 sqrt(v_cap(s')^2 + 2 b (s' - s))`` (so the slowing starts before the curve, not in it).
 
-Solver: full IPOPT each step (exact Hessian), warm-started. A real-time-iteration variant
-(one QP per step on the linearisation about the shifted plan) is not implemented yet.
+Solvers (:class:`MpcSolver`): full IPOPT each step (exact stage-wise Hessian,
+:mod:`roadtrain.ocp.structured`), warm-started from the shifted plan; or the real-time
+iteration (:mod:`roadtrain.ocp.rti`): one Gauss-Newton QP per step on the linearisation about
+the shifted plan (the first plan of a run comes from IPOPT).
+
+Plants (:class:`Plant`): the one-track model the plan uses, or the two-track model with roll and
+load transfer of the same combination (thesis 4.3.1), driven by the same steer angle and
+per-axle force demands (split equally between each axle's wheels).
 """
 
 from __future__ import annotations
 
+import enum
 from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
 
 from roadtrain.errors import RoadtrainValidationError
-from roadtrain.models import OneTrackModel
+from roadtrain.models import OneTrackModel, TwoTrackModel
 from roadtrain.ocp.cornering import (
     CorneringOptions,
     CorneringProblem,
@@ -33,11 +40,34 @@ from roadtrain.ocp.cornering import (
     ObjectiveWeights,
     OptimisationFailed,
 )
+from roadtrain.ocp.rti import QpSolver, RealTimeIteration
 from roadtrain.quantities import check_positive, quantity
 from roadtrain.road import Road
 from roadtrain.sim import Simulation, SimulationResult, Tabulated
 
-__all__ = ["MpcRun", "MpcSettings", "MpcTrajectoryGenerator", "speed_profile"]
+__all__ = [
+    "MpcRun",
+    "MpcSettings",
+    "MpcSolver",
+    "MpcTrajectoryGenerator",
+    "Plant",
+    "QpSolver",
+    "speed_profile",
+]
+
+
+class MpcSolver(enum.Enum):
+    """How each MPC step is solved."""
+
+    IPOPT = "ipopt"  #: IPOPT to convergence, warm-started from the shifted plan
+    RTI = "rti"  #: one Gauss-Newton QP about the shifted plan (real-time iteration)
+
+
+class Plant(enum.Enum):
+    """The simulated vehicle the plans drive."""
+
+    ONE_TRACK = "one-track"  #: the planning model itself
+    TWO_TRACK = "two-track"  #: the two-track model with roll and load transfer
 
 
 @dataclass(frozen=True, slots=True, kw_only=True)
@@ -57,8 +87,23 @@ class MpcSettings:
     jerk_weight: float = quantity("s^5/m^2", default=1.0, doc="weight of int |j_f|^2 dt")
     offset_weight: float = quantity("1/(m^2 s)", default=2.0, doc="lane-centre tracking")
     speed_weight: float = quantity("s/m^2", default=0.5, doc="speed tracking")
+    substeps: int = 2
+    solver: MpcSolver = MpcSolver.IPOPT
+    qp_solver: QpSolver = QpSolver.OSQP
+    plant: Plant = Plant.ONE_TRACK
 
     def __post_init__(self) -> None:
+        for name, kind in (("solver", MpcSolver), ("qp_solver", QpSolver), ("plant", Plant)):
+            if not isinstance(getattr(self, name), kind):
+                raise RoadtrainValidationError(
+                    name, getattr(self, name), f"must be a {kind.__name__}"
+                )
+        if (
+            isinstance(self.substeps, bool)
+            or not isinstance(self.substeps, int)
+            or self.substeps < 1
+        ):
+            raise RoadtrainValidationError("substeps", self.substeps, "must be an integer >= 1")
         for name in (
             "horizon_time",
             "step",
@@ -156,12 +201,18 @@ class MpcTrajectoryGenerator:
             entry_speed=st.cruise_speed,
             length=min(self.horizon_length, road.length),
             intervals=st.intervals,
-            substeps=2,
+            substeps=st.substeps,
             tolerance=1e-5,
             max_iterations=200,
         )
         self.problem = CorneringProblem(model, road, options, lane_id=lane_id)
         self.model = model
+        self.rti = (
+            RealTimeIteration(self.problem, st.qp_solver) if st.solver is MpcSolver.RTI else None
+        )
+        self.plant: OneTrackModel | TwoTrackModel = (
+            TwoTrackModel(model.combination) if st.plant is Plant.TWO_TRACK else model
+        )
         self.road = road
         grid = np.arange(0.0, road.length + 1.0, 1.0)
         self._grid = grid
@@ -186,7 +237,8 @@ class MpcTrajectoryGenerator:
         z[sp.i_n] = float(d[0])
         z[sp.i_xi] = float(np.angle(np.exp(1j * (x[2] - self.road.heading(s)[0]))))
         z[2 : 2 + nu - 1] = x[3 : 3 + nu - 1]
-        z[sp.i_vx : sp.i_vx + 3 + nu - 1] = x[self.problem.adapter.nq :]
+        nq = self.problem.adapter.nq
+        z[sp.i_vx : sp.i_vx + 3 + nu - 1] = x[nq : nq + 3 + nu - 1]
         return float(s[0]), z
 
     def plan(
@@ -198,6 +250,15 @@ class MpcTrajectoryGenerator:
         offsets = np.linspace(0.0, pb.length, pb.options.intervals + 1)
         vref = self.reference_speed(start + offsets)
         shifted = None if guess is None else _shift(guess, start, offsets)
+        if self.rti is not None and shifted is not None:
+            return self.rti.step(
+                self.settings.weights(),
+                limits=self.limits,
+                guess=shifted,
+                start=start,
+                start_state=z0,
+                speed_reference=vref,
+            )
         return pb.solve(
             self.settings.weights(),
             limits=self.limits,
@@ -215,7 +276,7 @@ class MpcTrajectoryGenerator:
         d0 = float(frame.lane_centre(np.array([s0]))[0])
         x0, y0 = self.road.to_global(s0, d0)
         v0 = float(self.reference_speed(np.array([s0]))[0])
-        x = self.model.initial_state(
+        x = self.plant.initial_state(
             v0, x=float(x0), y=float(y0), heading=float(self.road.heading(s0))
         )
         steer, acc = 0.0, 0.0
@@ -241,7 +302,7 @@ class MpcTrajectoryGenerator:
                     raise
             result = self._apply(guess, x)
             segments.append(result)
-            x = _final_state(result, self.model)
+            x = np.asarray(result.states[-1], dtype=float).copy()
             steer = float(np.interp(st.step, guess.time, guess.state("steer")))
             acc = float(np.interp(st.step, guess.time, guess.state("acceleration_request")))
         return MpcRun(
@@ -256,18 +317,18 @@ class MpcTrajectoryGenerator:
         """The plant: the plan's steer and axle forces for one step through the kernel."""
         t = plan.time - plan.time[0]
         inputs: dict[str, Any] = {
-            self.model.steer_input_name(): Tabulated(
+            self.plant.steer_input_name(): Tabulated(
                 times=tuple(t), values=tuple(plan.state("steer"))
             )
         }
         forces = plan.outputs["axle_force_input"]
         n_axles = self.problem.adapter.n_axles
-        for k, name in enumerate(self.model.input_names[1 : 1 + n_axles]):
+        for k, name in enumerate(self.plant.input_names[1 : 1 + n_axles]):
             inputs[name] = Tabulated(times=tuple(t), values=tuple(forces[k]))
         inputs["grade"] = Tabulated(
             times=tuple(t), values=tuple(self.problem.frame.grade_angle(plan.station))
         )
-        sim = Simulation(self.model, inputs, duration=self.settings.step, dt=0.01, initial_state=x)
+        sim = Simulation(self.plant, inputs, duration=self.settings.step, dt=0.01, initial_state=x)
         return sim.run()
 
 
@@ -292,17 +353,3 @@ def _shift(previous: CorneringSolution, start: float, offsets: np.ndarray) -> Co
         stats=previous.stats,
         limits=previous.limits,
     )
-
-
-def _final_state(result: SimulationResult, model: OneTrackModel) -> np.ndarray:
-    """The plant state at the end of a segment from its channels."""
-    n = model.n_units
-    x = np.zeros(model.n_states)
-    x[0], x[1], x[2] = result["x_0"][-1], result["y_0"][-1], result["yaw_0"][-1]
-    for i in range(n - 1):
-        x[3 + i] = result[f"articulation_{i}"][-1]
-    nq = model.nq
-    x[nq], x[nq + 1], x[nq + 2] = result["vx_0"][-1], result["vy_0"][-1], result["yaw_rate_0"][-1]
-    for i in range(n - 1):
-        x[nq + 3 + i] = result[f"articulation_rate_{i}"][-1]
-    return x

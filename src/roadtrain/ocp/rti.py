@@ -95,12 +95,8 @@ class RealTimeIteration:
         x, p = nlp.x, nlp.p
         # Gauss-Newton Hessian: full symmetric stage blocks, neighbours summed, + eps I
         r_loc, c_loc = st.gn_sparsity.get_triplet()
-        rows = np.concatenate(
-            [lay.stage_vars[r_loc, k] for k in range(n)] + [np.arange(lay.nx)]
-        )
-        cols = np.concatenate(
-            [lay.stage_vars[c_loc, k] for k in range(n)] + [np.arange(lay.nx)]
-        )
+        rows = np.concatenate([lay.stage_vars[r_loc, k] for k in range(n)] + [np.arange(lay.nx)])
+        cols = np.concatenate([lay.stage_vars[c_loc, k] for k in range(n)] + [np.arange(lay.nx)])
         sp_h, m_h = scatter_matrix(rows, cols, lay.nx, lay.nx)
         gn = st.gauss_newton.map(n)(nlp.a, nlp.stage_q)
         values = ca.vertcat(ca.vec(gn), ca.DM.ones(lay.nx) * REGULARISATION)
@@ -115,9 +111,7 @@ class RealTimeIteration:
         )
         lbx, ubx = ca.MX.sym("lbx", lay.nx), ca.MX.sym("ubx", lay.nx)
         lbg, ubg = ca.MX.sym("lbg", lay.ng), ca.MX.sym("ubg", lay.ng)
-        sol = self.qp(
-            h=h, g=grad, a=jac, lba=lbg - g, uba=ubg - g, lbx=lbx - x, ubx=ubx - x
-        )
+        sol = self.qp(h=h, g=grad, a=jac, lba=lbg - g, uba=ubg - g, lbx=lbx - x, ubx=ubx - x)
         self.step_function = ca.Function(
             "rti_step",
             [x, p, lbx, ubx, lbg, ubg],

@@ -19,8 +19,8 @@ iterates; only the cost of the evaluations changes (:mod:`benchmarks.bench_ocp`)
 
 The Gauss-Newton variant (:meth:`StageFunctions.gauss_newton`) writes the stage cost as
 ``w_t dt + |r|^2`` with residuals ``r`` (square roots of the weighted integrand terms times half
-the time step) and returns the full block ``2 J_r^T J_r``: positive semi-definite, the Hessian used by the
-real-time iteration (:mod:`roadtrain.ocp.rti`).
+the time step) and returns the full block ``2 J_r^T J_r``: positive semi-definite, the Hessian
+used by the real-time iteration (:mod:`roadtrain.ocp.rti`).
 """
 
 from __future__ import annotations
