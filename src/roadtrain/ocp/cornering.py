@@ -66,6 +66,9 @@ class Hessian(enum.Enum):
 
     EXACT = "exact"  #: CasADi's exact Hessian of the Lagrangian
     LIMITED_MEMORY = "limited-memory"  #: L-BFGS (no second derivatives built)
+    #: Gauss-Newton Hessian of the least-squares stage costs (constraint curvature left out;
+    #: structured problems only): cheap, positive semi-definite, for tracking costs (MPC)
+    GAUSS_NEWTON = "gauss-newton"
 
 
 class Objective(enum.Enum):
@@ -332,6 +335,10 @@ class CorneringProblem:
         vref = ca.reshape(p[i0:], 1, n + 1)
         self._n_defect = sp.nz * n
         self.nx = nx
+        if hessian == Hessian.GAUSS_NEWTON and not structured:
+            raise RoadtrainValidationError(
+                "hessian", hessian.value, "the Gauss-Newton Hessian needs structured=True"
+            )
         self.structured = structured and hessian != Hessian.LIMITED_MEMORY
         solver_options: dict[str, Any] = {"print_time": False}
         if self.structured:
@@ -353,7 +360,7 @@ class CorneringProblem:
             )
             self.nlp = nlp_s
             cost, g = nlp_s.f, nlp_s.g
-            solver_options.update(nlp_s.options())
+            solver_options.update(nlp_s.options(gauss_newton=hessian == Hessian.GAUSS_NEWTON))
         else:
             z = zs * ca.DM(self.scale_z)
             w = ws * ca.DM(self.scale_w)

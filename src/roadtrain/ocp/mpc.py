@@ -36,6 +36,7 @@ from roadtrain.ocp.cornering import (
     CorneringOptions,
     CorneringProblem,
     CorneringSolution,
+    Hessian,
     Limits,
     ObjectiveWeights,
     OptimisationFailed,
@@ -89,11 +90,17 @@ class MpcSettings:
     speed_weight: float = quantity("s/m^2", default=0.5, doc="speed tracking")
     substeps: int = 2
     solver: MpcSolver = MpcSolver.IPOPT
+    hessian: Hessian = Hessian.EXACT
     qp_solver: QpSolver = QpSolver.OSQP
     plant: Plant = Plant.ONE_TRACK
 
     def __post_init__(self) -> None:
-        for name, kind in (("solver", MpcSolver), ("qp_solver", QpSolver), ("plant", Plant)):
+        for name, kind in (
+            ("solver", MpcSolver),
+            ("qp_solver", QpSolver),
+            ("plant", Plant),
+            ("hessian", Hessian),
+        ):
             if not isinstance(getattr(self, name), kind):
                 raise RoadtrainValidationError(
                     name, getattr(self, name), f"must be a {kind.__name__}"
@@ -205,7 +212,7 @@ class MpcTrajectoryGenerator:
             tolerance=1e-5,
             max_iterations=200,
         )
-        self.problem = CorneringProblem(model, road, options, lane_id=lane_id)
+        self.problem = CorneringProblem(model, road, options, lane_id=lane_id, hessian=st.hessian)
         self.model = model
         self.rti = (
             RealTimeIteration(self.problem, st.qp_solver) if st.solver is MpcSolver.RTI else None

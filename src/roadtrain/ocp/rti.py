@@ -8,14 +8,16 @@ the measured state), and one QP is solved for the step ``dx``::
     min_dx  1/2 dx^T H dx + grad f^T dx
     s.t.    lbg - g(x) <= J_g(x) dx <= ubg - g(x),   lbx - x <= dx <= ubx - x
 
-with the Gauss-Newton Hessian ``H = sum_k 2 J_r,k^T J_r,k + eps I`` of the least-squares stage
-costs (:class:`~roadtrain.ocp.structured.StageFunctions`; positive semi-definite, so any convex
-QP solver applies). Linearisation, assembly and the QP are one pre-built CasADi ``Function``
+with the Gauss-Newton Hessian ``H = sum_k 2 J_r,k^T J_r,k + eps I`` (``eps``:
+``GN_REGULARISATION``) of the least-squares stage costs
+(:class:`~roadtrain.ocp.structured.StageFunctions`; positive semi-definite, so any convex QP
+solver applies). Linearisation, assembly and the QP are one pre-built CasADi ``Function``
 (stage functions mapped over the horizon, scattered into the sparse patterns, the QP solver
 called inside), so a step is a single call with no Python in the loop.
 
-QP solvers (:class:`QpSolver`): OSQP (ADMM, sparse), qrqp (CasADi's active-set, sparse QR) and
-HPIPM (interior point for the stage structure, through CasADi's sparse interface).
+QP solvers (:class:`QpSolver`): OSQP (ADMM, sparse) and qrqp (CasADi's active-set, sparse QR).
+HPIPM is not offered: its CasADi interface detects the stage structure from the variable order
+(``x_0, u_0, x_1, ...``), and this NLP orders all states before all controls.
 """
 
 from __future__ import annotations
@@ -34,12 +36,8 @@ from roadtrain.ocp.cornering import (
     ObjectiveWeights,
     SolverStats,
 )
-from roadtrain.ocp.structured import scatter_matrix
 
 __all__ = ["QpSolver", "RealTimeIteration"]
-
-#: Levenberg-Marquardt term added to the Gauss-Newton Hessian (scaled variables) [-].
-REGULARISATION = 1e-6
 
 
 class QpSolver(enum.Enum):
@@ -47,7 +45,6 @@ class QpSolver(enum.Enum):
 
     OSQP = "osqp"
     QRQP = "qrqp"
-    HPIPM = "hpipm"
 
 
 def _qp_options(solver: QpSolver) -> dict[str, Any]:
@@ -63,9 +60,7 @@ def _qp_options(solver: QpSolver) -> dict[str, Any]:
             "warm_start_primal": True,
             "error_on_fail": False,
         }
-    if solver is QpSolver.QRQP:
-        return {"print_iter": False, "print_header": False, "error_on_fail": False}
-    return {"error_on_fail": False, "hpipm": {"iter_max": 50}}
+    return {"print_iter": False, "print_header": False, "error_on_fail": False}
 
 
 class RealTimeIteration:
@@ -91,16 +86,9 @@ class RealTimeIteration:
         self.problem = problem
         self.qp_solver = qp_solver
         nlp = problem.nlp
-        st, lay, n = nlp.stages, nlp.layout, nlp.n
+        lay = nlp.layout
         x, p = nlp.x, nlp.p
-        # Gauss-Newton Hessian: full symmetric stage blocks, neighbours summed, + eps I
-        r_loc, c_loc = st.gn_sparsity.get_triplet()
-        rows = np.concatenate([lay.stage_vars[r_loc, k] for k in range(n)] + [np.arange(lay.nx)])
-        cols = np.concatenate([lay.stage_vars[c_loc, k] for k in range(n)] + [np.arange(lay.nx)])
-        sp_h, m_h = scatter_matrix(rows, cols, lay.nx, lay.nx)
-        gn = st.gauss_newton.map(n)(nlp.a, nlp.stage_q)
-        values = ca.vertcat(ca.vec(gn), ca.DM.ones(lay.nx) * REGULARISATION)
-        h = ca.MX(sp_h, ca.mtimes(ca.MX(m_h), values))
+        h = nlp.gn_hessian
         _, grad = nlp.grad_f(x, p)
         g, jac = nlp.jac_g(x, p)
         self.qp = ca.conic(

@@ -32,7 +32,10 @@ import numpy as np
 
 from roadtrain.ocp.spatial import SpatialModel
 
-__all__ = ["StageFunctions", "StageLayout", "scatter_matrix"]
+__all__ = ["GN_REGULARISATION", "StageFunctions", "StageLayout", "StructuredNlp", "scatter_matrix"]
+
+#: Levenberg-Marquardt term added to the Gauss-Newton Hessian (scaled variables) [-].
+GN_REGULARISATION = 1e-6
 
 
 @dataclass(frozen=True)
@@ -157,12 +160,11 @@ class StageFunctions:
         self.jac_sparsity = jac.sparsity()
         self.hess_sparsity = hess.sparsity()
         self.gn_sparsity = gn.sparsity()
-        nzs = ca.vertcat
         self.eval = ca.Function("stage", [a, q], [cost, g])
         self.gradient = ca.Function("stage_grad", [a, q], [cost, grad])
-        self.jacobian = ca.Function("stage_jac", [a, q], [g, nzs(*jac.nonzeros())])
-        self.hessian = ca.Function("stage_hess", [a, q, sigma, lam], [nzs(*hess.nonzeros())])
-        self.gauss_newton = ca.Function("stage_gn", [a, q], [nzs(*gn.nonzeros())])
+        self.jacobian = ca.Function("stage_jac", [a, q], [g, _nonzeros(jac)])
+        self.hessian = ca.Function("stage_hess", [a, q, sigma, lam], [_nonzeros(hess)])
+        self.gauss_newton = ca.Function("stage_gn", [a, q], [_nonzeros(gn)])
         self.residual_check = ca.Function("stage_res", [a, q], [weights[0] * dt + ca.sumsqr(res)])
         # terminal stage: path constraints of the last node with the last interval's control
         b = ca.SX.sym("b", nz + nw)
@@ -178,8 +180,15 @@ class StageFunctions:
         self.term_jac_sparsity = jac_t.sparsity()
         self.term_hess_sparsity = hess_t.sparsity()
         self.term_eval = ca.Function("term", [b, qt], [path_t])
-        self.term_jacobian = ca.Function("term_jac", [b, qt], [path_t, nzs(*jac_t.nonzeros())])
-        self.term_hessian = ca.Function("term_hess", [b, qt, lam_t], [nzs(*hess_t.nonzeros())])
+        self.term_jacobian = ca.Function("term_jac", [b, qt], [path_t, _nonzeros(jac_t)])
+        self.term_hessian = ca.Function("term_hess", [b, qt, lam_t], [_nonzeros(hess_t)])
+
+
+def _nonzeros(m: Any) -> Any:
+    """The structural nonzeros of an ``SX`` matrix as a column (column-major order)."""
+    import casadi as ca
+
+    return ca.vertcat(*m.nonzeros())
 
 
 #: Sizes of the root terms of the integrands (|a_f|, |j_f|, steer rate, jerk request, offset,
@@ -263,6 +272,22 @@ class StructuredNlp:
         )
         self.a, self.b = a, b
         self.stage_q, self.term_q = stage_q, term_q
+        # Gauss-Newton Hessian: full symmetric stage blocks, neighbours summed, + eps I
+        r_loc, c_loc = st.gn_sparsity.get_triplet()
+        rows = np.concatenate([lay.stage_vars[r_loc, k] for k in range(n)] + [np.arange(lay.nx)])
+        cols = np.concatenate([lay.stage_vars[c_loc, k] for k in range(n)] + [np.arange(lay.nx)])
+        sp_gn, m_gn = scatter_matrix(rows, cols, lay.nx, lay.nx)
+        gn = st.gauss_newton.map(n)(a, stage_q)
+        values = ca.vertcat(ca.vec(gn), ca.DM.ones(lay.nx) * GN_REGULARISATION)
+        #: the full symmetric Gauss-Newton Hessian of the cost (``MX`` of ``x`` and ``p``)
+        self.gn_hessian = ca.MX(sp_gn, ca.mtimes(ca.MX(m_gn), values))
+        self.gn_hess_lag = ca.Function(
+            "nlp_hess_l",
+            [x, p, lam_f, lam_g],
+            [lam_f * ca.triu(self.gn_hessian)],
+            ["x", "p", "lam_f", "lam_g"],
+            ["hess"],
+        )
 
     def _triu(self, stage_sp: Any, term_sp: Any) -> tuple[Any, Any]:
         lay, n = self.layout, self.n
@@ -272,6 +297,8 @@ class StructuredNlp:
         gj = np.concatenate([lay.stage_vars[c_loc, k] for k in range(n)] + [lay.term_vars[ct_loc]])
         return scatter_matrix(np.minimum(gi, gj), np.maximum(gi, gj), lay.nx, lay.nx)
 
-    def options(self) -> dict[str, Any]:
-        """``nlpsol`` options installing the structured derivatives."""
-        return {"grad_f": self.grad_f, "jac_g": self.jac_g, "hess_lag": self.hess_lag}
+    def options(self, gauss_newton: bool = False) -> dict[str, Any]:
+        """``nlpsol`` options installing the structured derivatives (the Gauss-Newton Hessian
+        of the cost instead of the exact Hessian of the Lagrangian if ``gauss_newton``)."""
+        hess = self.gn_hess_lag if gauss_newton else self.hess_lag
+        return {"grad_f": self.grad_f, "jac_g": self.jac_g, "hess_lag": hess}
