@@ -5,7 +5,10 @@
   The thesis also implies opt 1 is the squarest; here it is not (measured R = 0.67, 0.69, 0.75
   for opt 1, 2, 3 with 30 intervals): with the last unit's lateral acceleration limit (0.3 g)
   binding close to the 80 km/h speed limit, the min-time drive barely brakes (a_x >= -1.1 m/s^2),
-  so its diagram is a narrow wedge, not a square. Not asserted; reported in the closing note.
+  so its diagram is a narrow wedge, not a square. Forcing braking (entry = exit = 80 km/h, a
+  0.2 g last-unit limit so that the curve speed is the drivers' ~60 km/h) makes opt 1 an L,
+  R = 0.51-0.54: it brakes on the straight, then corners, because the binding limit is the last
+  unit's a_y alone (docs/optimal-control.md, "The thesis's setup"). Not asserted.
 * every solved trajectory, re-simulated open loop with the compiled simulation kernel from the
   optimiser's inputs, keeps its own constraints within tolerance: 0.1 m of lane (the open-loop
   drift of a 10 m grid over 300 m; min-time rides on the lane border) and 3 % of the friction
