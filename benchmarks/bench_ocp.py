@@ -10,9 +10,10 @@
    ``intervals/substeps`` (RK4 steps per interval); each grid's solution is re-simulated open
    loop in the compiled kernel and its largest lane and constraint errors printed, so a coarser
    grid is only quoted with its accuracy.
-2. One MPC step (horizon 6 s at 70 km/h, ``--mpc-intervals`` intervals) on county road seed 0,
-   closed loop for ``--steps`` steps: the IPOPT step warm-started from the shifted plan and the
-   real-time iteration (one Gauss-Newton QP, OSQP) - median and 99th percentile.
+2. One MPC step (horizon 6 s at 70 km/h, ``--mpc-intervals`` intervals of ``--mpc-substeps``
+   RK4 steps) on county road seed 0, closed loop for ``--steps`` steps: the IPOPT step
+   warm-started from the shifted plan (exact and Gauss-Newton Hessian) and the real-time
+   iteration (one Gauss-Newton QP, OSQP) - median and 99th percentile.
 
 Wall and CPU (process) time are both printed: the machine is shared, CPU time is the steadier.
 
@@ -29,7 +30,7 @@ import time
 import numpy as np
 
 from roadtrain.models import OneTrackModel
-from roadtrain.ocp import CorneringOptions, CorneringProblem, Objective, thesis_curve
+from roadtrain.ocp import CorneringOptions, CorneringProblem, Hessian, Objective, thesis_curve
 from roadtrain.ocp.mpc import MpcSettings, MpcSolver, MpcTrajectoryGenerator
 from roadtrain.ocp.resimulate import resimulate
 from roadtrain.parameter_sets import load_combination
@@ -63,18 +64,29 @@ def cornering(intervals: int, substeps: int, structured: bool, repeats: int) -> 
     )
 
 
-def mpc_steps(intervals: int, steps: int, solver: MpcSolver) -> None:
+def mpc_steps(
+    intervals: int, substeps: int, steps: int, solver: MpcSolver, hessian: Hessian
+) -> None:
     model = OneTrackModel(load_combination("a_double_6x4"))
-    settings = MpcSettings(cruise_speed=19.44, intervals=intervals, step=0.5, solver=solver)
+    settings = MpcSettings(
+        cruise_speed=19.44,
+        intervals=intervals,
+        substeps=substeps,
+        step=0.5,
+        solver=solver,
+        hessian=hessian,
+    )
     gen = MpcTrajectoryGenerator(model, county_road(0), settings)
     length = steps * settings.step * settings.cruise_speed
     run = gen.run(start=20.0, length=length)
-    warm = run.solve_times[1:]
+    warm, cpu = run.solve_times[1:], run.cpu_times[1:]
     print(
-        f"MPC step ({solver.value}), horizon {settings.horizon_time:g} s, {intervals} intervals:"
-        f" median {1e3 * np.median(warm):.1f} ms, p99 {1e3 * np.percentile(warm, 99):.1f} ms"
-        f" over {len(warm)} steps, median iterations {np.median(run.iterations[1:]):.0f},"
-        f" failures {run.failures}",
+        f"MPC step ({solver.value}, {hessian.value} Hessian), horizon"
+        f" {settings.horizon_time:g} s, {intervals} intervals x {substeps} RK4 steps:"
+        f" median {1e3 * np.median(warm):.1f} ms wall / {1e3 * np.median(cpu):.1f} ms CPU,"
+        f" p99 {1e3 * np.percentile(warm, 99):.1f} ms wall / {1e3 * np.percentile(cpu, 99):.1f}"
+        f" ms CPU over {len(warm)} steps, median iterations"
+        f" {np.median(run.iterations[1:]):.0f}, failures {run.failures}",
         flush=True,
     )
 
@@ -84,7 +96,8 @@ def main() -> None:
     parser.add_argument("--grids", nargs="+", default=["60/2", "40/1"])
     parser.add_argument("--repeats", type=int, default=3)
     parser.add_argument("--automatic", action="store_true")
-    parser.add_argument("--mpc-intervals", type=int, default=20)
+    parser.add_argument("--mpc-intervals", type=int, default=12)
+    parser.add_argument("--mpc-substeps", type=int, default=1)
     parser.add_argument("--steps", type=int, default=12)
     args = parser.parse_args()
     for grid in args.grids:
@@ -92,8 +105,12 @@ def main() -> None:
         cornering(intervals, substeps, True, args.repeats)
         if args.automatic:
             cornering(intervals, substeps, False, 1)
-    for solver in (MpcSolver.IPOPT, MpcSolver.RTI):
-        mpc_steps(args.mpc_intervals, args.steps, solver)
+    for solver, hessian in (
+        (MpcSolver.IPOPT, Hessian.EXACT),
+        (MpcSolver.IPOPT, Hessian.GAUSS_NEWTON),
+        (MpcSolver.RTI, Hessian.EXACT),
+    ):
+        mpc_steps(args.mpc_intervals, args.mpc_substeps, args.steps, solver, hessian)
 
 
 if __name__ == "__main__":

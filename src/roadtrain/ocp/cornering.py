@@ -207,6 +207,7 @@ class SolverStats:
     solve_time: float = field(metadata={"unit": "s"})
     objective: float = field(metadata={"unit": "-"})
     solver: str = "ipopt"
+    cpu_time: float = field(default=0.0, metadata={"unit": "s"})  # process time of the solve
 
 
 @dataclass(frozen=True)
@@ -500,9 +501,9 @@ class CorneringProblem:
             speed_reference=speed_reference,
         )
         limits = limits or Limits()
-        started = time.perf_counter()
+        started, cpu = time.perf_counter(), time.process_time()
         sol = self.solver(x0=x0, p=p, **bounds)
-        elapsed = time.perf_counter() - started
+        elapsed, cpu = time.perf_counter() - started, time.process_time() - cpu
         st = self.solver.stats()
         stats = SolverStats(
             success=bool(st["success"]),
@@ -510,6 +511,7 @@ class CorneringProblem:
             iterations=int(st.get("iter_count", -1)),
             solve_time=elapsed,
             objective=float(sol["f"]),
+            cpu_time=cpu,
         )
         if not stats.success:
             raise OptimisationFailed(

@@ -157,6 +157,7 @@ class MpcRun:
 
     segments: tuple[SimulationResult, ...]
     solve_times: np.ndarray = field(metadata={"unit": "s"})
+    cpu_times: np.ndarray = field(metadata={"unit": "s"})
     iterations: np.ndarray = field(metadata={"unit": "-"})
     failures: int
     start: float = field(metadata={"unit": "m"})
@@ -289,6 +290,7 @@ class MpcTrajectoryGenerator:
         steer, acc = 0.0, 0.0
         segments: list[SimulationResult] = []
         times: list[float] = []
+        cpus: list[float] = []
         iters: list[int] = []
         failures = 0
         guess: CorneringSolution | None = None
@@ -300,10 +302,12 @@ class MpcTrajectoryGenerator:
             try:
                 guess = self.plan(s, z, guess)
                 times.append(guess.stats.solve_time)
+                cpus.append(guess.stats.cpu_time)
                 iters.append(guess.stats.iterations)
             except OptimisationFailed as exc:
                 failures += 1
                 times.append(exc.stats.solve_time)
+                cpus.append(exc.stats.cpu_time)
                 iters.append(exc.stats.iterations)
                 if guess is None:
                     raise
@@ -315,6 +319,7 @@ class MpcTrajectoryGenerator:
         return MpcRun(
             segments=tuple(segments),
             solve_times=np.array(times),
+            cpu_times=np.array(cpus),
             iterations=np.array(iters),
             failures=failures,
             start=s0,

@@ -130,9 +130,9 @@ class RealTimeIteration:
             start_state=start_state,
             speed_reference=speed_reference,
         )
-        started = time.perf_counter()
+        started, cpu = time.perf_counter(), time.process_time()
         out = self.step_function(x0, p, bounds["lbx"], bounds["ubx"], bounds["lbg"], bounds["ubg"])
-        elapsed = time.perf_counter() - started
+        elapsed, cpu = time.perf_counter() - started, time.process_time() - cpu
         xv = np.asarray(out[0]).ravel()
         ok = bool(np.all(np.isfinite(xv)))
         stats = SolverStats(
@@ -142,6 +142,7 @@ class RealTimeIteration:
             solve_time=elapsed,
             objective=float(out[1]),
             solver=f"rti-{self.qp_solver.value}",
+            cpu_time=cpu,
         )
         if not ok:
             xv = x0
