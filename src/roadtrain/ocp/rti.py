@@ -88,9 +88,7 @@ class RealTimeIteration:
         nlp = problem.nlp
         lay = nlp.layout
         x, p = nlp.x, nlp.p
-        h = nlp.gn_hessian
-        _, grad = nlp.grad_f(x, p)
-        g, jac = nlp.jac_g(x, p)
+        h, grad, g, jac = nlp.rti_data
         self.qp = ca.conic(
             "rti_qp",
             qp_solver.value,

@@ -165,6 +165,8 @@ class StageFunctions:
         self.jacobian = ca.Function("stage_jac", [a, q], [g, _nonzeros(jac)])
         self.hessian = ca.Function("stage_hess", [a, q, sigma, lam], [_nonzeros(hess)])
         self.gauss_newton = ca.Function("stage_gn", [a, q], [_nonzeros(gn)])
+        # everything one real-time iteration needs, in one function (shared subexpressions)
+        self.rti = ca.Function("stage_rti", [a, q], [cost, grad, g, _nonzeros(jac), _nonzeros(gn)])
         self.residual_check = ca.Function("stage_res", [a, q], [weights[0] * dt + ca.sumsqr(res)])
         # terminal stage: path constraints of the last node with the last interval's control
         b = ca.SX.sym("b", nz + nw)
@@ -287,6 +289,16 @@ class StructuredNlp:
             [lam_f * ca.triu(self.gn_hessian)],
             ["x", "p", "lam_f", "lam_g"],
             ["hess"],
+        )
+        # the data of one real-time iteration from a single pass over the stages
+        _, r_grad, r_g, r_jac, r_gn = st.rti.map(n)(a, stage_q)
+        r_gt, r_jt = st.term_jacobian(b, term_q)
+        #: ``(H_gn, grad f, g, J_g)`` as ``MX`` of ``x`` and ``p`` (:mod:`roadtrain.ocp.rti`)
+        self.rti_data = (
+            ca.MX(sp_gn, ca.mtimes(ca.MX(m_gn), ca.vertcat(ca.vec(r_gn), values[-lay.nx :]))),
+            ca.densify(ca.MX(sp_grad, ca.mtimes(ca.MX(m_grad), ca.vec(r_grad)))),
+            ca.vertcat(ca.vec(r_g[:nz, :]), ca.vec(r_g[nz:, :]), r_gt),
+            ca.MX(sp_jac, ca.mtimes(ca.MX(m_jac), ca.vertcat(ca.vec(r_jac), r_jt))),
         )
 
     def _triu(self, stage_sp: Any, term_sp: Any) -> tuple[Any, Any]:

@@ -80,3 +80,17 @@ def test_gauss_newton_rebuilds_the_cost_and_is_psd(problems) -> None:  # type: i
     eig = np.linalg.eigvalsh(0.5 * (block + block.T))
     assert eig.min() >= -1e-9 * max(1.0, eig.max())
     assert n == 4
+
+
+def test_rti_data_equal_the_separate_functions(problems) -> None:  # type: ignore[no-untyped-def]
+    structured, _ = problems
+    nlp = structured.nlp
+    x, p = _point(structured, 4, noise=0.002)
+    data = ca.Function("data", [nlp.x, nlp.p], list(nlp.rti_data))(x, p)
+    hess = ca.Function("gn", [nlp.x, nlp.p], [nlp.gn_hessian])(x, p)
+    _, grad = nlp.grad_f(x, p)
+    g, jac = nlp.jac_g(x, p)
+    for got, want in zip(data, (hess, grad, g, jac), strict=True):
+        np.testing.assert_allclose(
+            np.asarray(ca.densify(got)), np.asarray(ca.densify(want)), rtol=1e-12, atol=1e-12
+        )
