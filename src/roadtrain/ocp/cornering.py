@@ -31,7 +31,7 @@ from roadtrain.models import OneTrackModel
 from roadtrain.ocp.adapter import VehicleAdapter
 from roadtrain.ocp.road_frame import RoadFrame
 from roadtrain.ocp.spatial import SpatialModel
-from roadtrain.ocp.structured import StageFunctions, StructuredNlp, layout
+from roadtrain.ocp.structured import StageFunctions, StructuredNlp, automatic_nlp, layout
 from roadtrain.quantities import check_nonnegative, check_positive, quantity
 from roadtrain.road import Road
 
@@ -363,23 +363,9 @@ class CorneringProblem:
             cost, g = nlp_s.f, nlp_s.g
             solver_options.update(nlp_s.options(gauss_newton=hessian == Hessian.GAUSS_NEWTON))
         else:
-            z = zs * ca.DM(self.scale_z)
-            w = ws * ca.DM(self.scale_w)
-            shoot = sp.shooting(o.substeps).map(n)
-            zf = shoot(z[:, :n], w, cd[:, :n], ds)
-            defects = (zf - z[:, 1:]) / ca.DM(self.scale_z)
-            w_nodes = ca.horzcat(w, w[:, n - 1])
-            path = sp.path.map(n + 1)(z, w_nodes, cd, cp)
-            t_f = z[sp.i_t, n] - z[sp.i_t, 0]
-            # cost integrals by the trapezoidal rule on the nodes (time steps from the time
-            # state; each interval's own control at both of its ends)
-            integrand_map = sp.integrands.map(n)
-            at_start = integrand_map(z[:, :n], w, cd[:, :n], cp[:, :n], vref[:, :n])
-            at_end = integrand_map(z[:, 1:], w, cd[:, 1:], cp[:, 1:], vref[:, 1:])
-            dt = z[sp.i_t, 1:] - z[sp.i_t, :n]
-            q_sum = ca.mtimes(0.5 * (at_start + at_end), dt.T)
-            cost = weights[0] * t_f + ca.dot(weights[1:], q_sum)
-            g = ca.vertcat(ca.vec(defects), ca.vec(path))
+            cost, g = automatic_nlp(
+                sp, o.substeps, zs, ws, (weights, cd, cp, vref), ds, self.scale_z, self.scale_w
+            )
             solver_options["expand"] = expand
         nlp: dict[str, Any] = {"x": x, "f": cost, "g": g, "p": p}
         ipopt: dict[str, Any] = {

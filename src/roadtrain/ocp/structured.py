@@ -32,7 +32,14 @@ import numpy as np
 
 from roadtrain.ocp.spatial import SpatialModel
 
-__all__ = ["GN_REGULARISATION", "StageFunctions", "StageLayout", "StructuredNlp", "scatter_matrix"]
+__all__ = [
+    "GN_REGULARISATION",
+    "StageFunctions",
+    "StageLayout",
+    "StructuredNlp",
+    "automatic_nlp",
+    "scatter_matrix",
+]
 
 #: Levenberg-Marquardt term added to the Gauss-Newton Hessian (scaled variables) [-].
 GN_REGULARISATION = 1e-6
@@ -314,3 +321,40 @@ class StructuredNlp:
         of the cost instead of the exact Hessian of the Lagrangian if ``gauss_newton``)."""
         hess = self.gn_hess_lag if gauss_newton else self.hess_lag
         return {"grad_f": self.grad_f, "jac_g": self.jac_g, "hess_lag": hess}
+
+
+def automatic_nlp(
+    sp: SpatialModel,
+    substeps: int,
+    zs: Any,
+    ws: Any,
+    parameters: tuple[Any, Any, Any, Any],
+    ds: float,
+    scale_z: np.ndarray,
+    scale_w: np.ndarray,
+) -> tuple[Any, Any]:
+    """Cost and constraints of the same NLP as one ``MX`` graph (``Function.map`` of the
+    shooting, path and integrand functions) for CasADi's automatic derivatives.
+
+    ``zs``, ``ws``: scaled node states ``(nz, N+1)`` and controls ``(nw, N)``; ``parameters``:
+    ``(weights, cd, cp, vref)``. The cost integrals use the trapezoidal rule on the nodes (time
+    steps from the time state; each interval's own control at both of its ends).
+    """
+    import casadi as ca
+
+    weights, cd, cp, vref = parameters
+    n = int(ws.shape[1])
+    z = zs * ca.DM(scale_z)
+    w = ws * ca.DM(scale_w)
+    zf = sp.shooting(substeps).map(n)(z[:, :n], w, cd[:, :n], ds)
+    defects = (zf - z[:, 1:]) / ca.DM(scale_z)
+    w_nodes = ca.horzcat(w, w[:, n - 1])
+    path = sp.path.map(n + 1)(z, w_nodes, cd, cp)
+    t_f = z[sp.i_t, n] - z[sp.i_t, 0]
+    integrand_map = sp.integrands.map(n)
+    at_start = integrand_map(z[:, :n], w, cd[:, :n], cp[:, :n], vref[:, :n])
+    at_end = integrand_map(z[:, 1:], w, cd[:, 1:], cp[:, 1:], vref[:, 1:])
+    dt = z[sp.i_t, 1:] - z[sp.i_t, :n]
+    q_sum = ca.mtimes(0.5 * (at_start + at_end), dt.T)
+    cost = weights[0] * t_f + ca.dot(weights[1:], q_sum)
+    return cost, ca.vertcat(ca.vec(defects), ca.vec(path))
