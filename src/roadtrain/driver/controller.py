@@ -287,6 +287,7 @@ class TwoPointDriver:
 
     output = K.driver_output
     update = K.driver_update
+    hold = K.driver_hold
 
     def __init__(
         self,
@@ -542,6 +543,7 @@ class _Member:
 
     output = K.driver_output
     update = K.driver_update
+    hold = K.driver_hold
 
     def __init__(self, params: np.ndarray, state: np.ndarray) -> None:
         self._p = params
@@ -650,7 +652,7 @@ def run_rows(
             "x0s", x0s.shape, f"needs one row of {system.n_states} states per parameter row"
         )
     forms = system.compiled()
-    kern = kernel_for(forms.equations, K.driver_output, K.driver_update)
+    kern = kernel_for(forms.equations, K.driver_output, K.driver_update, K.driver_hold)
     result: dict[str, np.ndarray] = kern.integrate_batch(
         x0s,
         float(dt),

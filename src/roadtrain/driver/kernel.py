@@ -28,7 +28,7 @@ import math
 from roadtrain.jit import njit
 from roadtrain.sim.controllers import add_allocated_force
 
-__all__ = ["driver_output", "driver_update", "HEADER", "STATE_SIZE", "MAX_LEADS"]
+__all__ = ["driver_output", "driver_update", "driver_hold", "HEADER", "STATE_SIZE", "MAX_LEADS"]
 
 # --- params header ---------------------------------------------------------------------------
 P_N, P_NL, P_DS, P_S0, P_ROAD = 0, 1, 2, 3, 4
@@ -90,6 +90,7 @@ S_MODE, S_PENDING, S_NEXT, S_TLAST, S_INIT, S_IDX, S_ORIGIN, S_TARGET = range(8)
 S_DELTA0, S_SSW, S_LSH, S_WCMD, S_WHEEL, S_THN, S_THF, S_ACC = range(8, 16)
 S_TAU, S_GRADE, S_S, S_D, S_GAP, S_VT, S_HEAD, S_COUNT = range(16, 24)
 S_THN_NOW, S_THF_NOW, S_FAR_S, S_LEAD_V, S_V, S_INFEASIBLE, S_LEAD_ID = range(24, 31)
+S_HOLD = 31  # 1: stopped and braking, the brakes lock the combination (driver_hold)
 S_BUF = 32
 NBUF = 128
 STATE_SIZE = S_BUF + 3 * NBUF
@@ -98,6 +99,9 @@ STATE_SIZE = S_BUF + 3 * NBUF
 M_MAINTAIN, M_LC_LEFT, M_LC_RIGHT, M_ABORT_LEFT, M_ABORT_RIGHT, M_EMERGENCY = range(6)
 
 _LOW_SPEED = 0.3  # [m/s] brake force fades out below this so a stopped truck stays put
+#: [m/s, rad/s] below this on every rate, a braking combination is at rest and its brakes lock
+#: it (static friction; :func:`driver_hold`)
+V_HOLD = 0.01
 _STEER_SPEED = 2.0  # [m/s] the integral term rests below this (ACT-R: no steering < 10 m/s)
 
 
@@ -493,6 +497,25 @@ def driver_update(t, x, params, state):  # type: ignore[no-untyped-def]
     state[S_ACC] += min(max(a_des - state[S_ACC], -step), step)
     state[S_GRADE] = _interp(params, C_GRADE, s_eye - params[P_EYE])
     state[S_TLAST] = t
+    # standstill lock: braking (the demand beyond the grade force is negative, see
+    # driver_output) with every rate below V_HOLD
+    braking = params[P_MASS] * state[S_ACC] + params[P_ROLL] + params[P_DRAG] * v * abs(v) < 0.0
+    still = braking
+    for j in range(nq, x.shape[0]):
+        if abs(x[j]) >= V_HOLD:
+            still = False
+    state[S_HOLD] = 1.0 if still else 0.0
+
+
+@njit
+def driver_hold(t, x, params, state):  # type: ignore[no-untyped-def]
+    """Whether the brakes hold the combination at rest this step (the kernel's standstill lock,
+    :func:`roadtrain.sim.kernel.kernel_for`): set by :func:`driver_update` when the driver
+    brakes and every rate of ``x`` is below :data:`V_HOLD`. A stopped truck with its brakes
+    applied is held by static friction (the one-track model has none: its braked wheels only
+    fade the brake force out, ``_LOW_SPEED``), and a held step costs no integration, where
+    the explicit scheme would sub-step ~19 times (tyre lag at ``v_eps``)."""
+    return state[S_HOLD] > 0.5
 
 
 @njit

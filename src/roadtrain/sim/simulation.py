@@ -190,7 +190,10 @@ class Simulation:
     def kernel(self) -> kernel.Kernel:
         """The compiled kernel for this model and controller."""
         return kernel.kernel_for(
-            self.forms.equations, self.controller.output, self.controller.update
+            self.forms.equations,
+            self.controller.output,
+            self.controller.update,
+            getattr(self.controller, "hold", None),
         )
 
     def _kernel_args(self) -> dict[str, Any]:

@@ -77,7 +77,10 @@ class Stepper:
         self._cstate = np.array(start, dtype=float)
         self._params = np.ascontiguousarray(controller.params(), dtype=float)
         self._kernel = kernel.kernel_for(
-            self._forms.equations, controller.output, controller.update
+            self._forms.equations,
+            controller.output,
+            controller.update,
+            getattr(controller, "hold", None),
         )
 
     @property
