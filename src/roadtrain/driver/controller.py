@@ -214,7 +214,14 @@ class RoadSamples:
     def pack(self) -> np.ndarray:
         """The road block of the driver parameters (layout in :mod:`roadtrain.driver.kernel`)."""
         cols = [self.x, self.y, self.heading, self.curvature, self.grade]
-        return np.concatenate([*cols, self.centre.ravel(), self.width.ravel()]).astype(float)
+        # index of the first sample at or after each one with nonzero curvature (n: none), so
+        # that the kernel's curvature scans skip straight road without reading it
+        n = len(self.x)
+        curved = np.append(np.flatnonzero(np.asarray(self.curvature) != 0.0), n)
+        next_curved = curved[np.searchsorted(curved, np.arange(n))]
+        return np.concatenate(
+            [*cols, self.centre.ravel(), self.width.ravel(), next_curved.astype(float)]
+        ).astype(float)
 
 
 def offtracking_coefficients(model: VehicleModel | System) -> tuple[float, float]:
@@ -300,7 +307,7 @@ class TwoPointDriver:
         lead: LeadObject | None = None,
         leads: Sequence[LeadObject] = (),
     ) -> None:
-        self.system = model if isinstance(model, System) else System(model)
+        self.system = _system_of(model)
         self.model = self.system.model
         self.samples = road if isinstance(road, RoadSamples) else RoadSamples.from_road(road)
         self.parameters = parameters or lvc_driver()
@@ -627,6 +634,7 @@ def run_rows(
     dt: float,
     record: bool = True,
     t0: float = 0.0,
+    parallel: bool = True,
 ) -> dict[str, np.ndarray]:
     """The kernel call under :func:`run_batch` for packed rows (no per-member objects).
 
@@ -634,7 +642,7 @@ def run_rows(
     per candidate by the caller), ``states`` ``(n, STATE_SIZE)`` driver states: **advanced in
     place** to the end of the run (pass a copy to keep them). Returns the kernel's raw arrays
     (``xs``, ``us``, ``units``, ``axles``, ``poses``, ``status``, ``done``); sample ``k`` is at
-    ``t0 + k dt``.
+    ``t0 + k dt``. ``parallel``: members on numba's threads (else one compiled loop).
     """
     check_positive("duration", duration)
     check_positive("dt", dt)
@@ -646,7 +654,7 @@ def run_rows(
     params = np.ascontiguousarray(params, dtype=float)
     if states.dtype != np.float64 or not states.flags.c_contiguous:
         raise RoadtrainValidationError("states", states.dtype, "must be C-contiguous float64")
-    system = model if isinstance(model, System) else System(model)
+    system = _system_of(model)
     if x0s.shape != (params.shape[0], system.n_states) or states.shape[0] != params.shape[0]:
         raise RoadtrainValidationError(
             "x0s", x0s.shape, f"needs one row of {system.n_states} states per parameter row"
@@ -666,5 +674,14 @@ def run_rows(
         v_eps=forms.v_eps,
         arrays=forms.arrays,
         n_inputs=forms.n_inputs,
+        parallel=parallel,
     )
     return result
+
+
+def _system_of(model: VehicleModel | System) -> System:
+    """The model's own (cached) :class:`System`, so that its compiled forms are reused."""
+    if isinstance(model, System):
+        return model
+    cached = getattr(model, "system", None)
+    return cached if isinstance(cached, System) else System(model)

@@ -16,9 +16,10 @@ Longitudinal law: ``a_des = min(curve-speed control, time-headway following, tau
 (digest 1.2), then ``|da/dt| <= jerk``; the force is ``m a + resistances`` fed forward,
 shared over the axles by static load.
 
-Layouts of ``params`` (index constants ``P_*``; the road block holds ``5 + 2 n_lanes`` columns
+Layouts of ``params`` (index constants ``P_*``; the road block holds ``6 + 2 n_lanes`` columns
 of ``n`` samples: x, y, heading, curvature, grade [rad], lane-centre offsets (lanes right to
-left), lane widths) and of ``state`` (``S_*``) are below.
+left), lane widths, and the index of the next sample with nonzero curvature, which lets the
+curvature scans skip straight road exactly) and of ``state`` (``S_*``) are below.
 """
 
 from __future__ import annotations
@@ -109,6 +110,26 @@ _STEER_SPEED = 2.0  # [m/s] the integral term rests below this (ACT-R: no steeri
 def _col(params, col, i):  # type: ignore[no-untyped-def]
     n = int(params[P_N])
     return params[int(params[P_ROAD]) + col * n + i]
+
+
+@njit
+def _next_curved(params, i):  # type: ignore[no-untyped-def]
+    """Index of the first sample ``>= i`` with nonzero curvature (``n``: none)."""
+    n = int(params[P_N])
+    if i >= n:
+        return n
+    return int(_col(params, C_LANES + 2 * int(params[P_NL]), max(i, 0)))
+
+
+@njit
+def _straight_between(params, s_lo, s_hi):  # type: ignore[no-untyped-def]
+    """Whether every sample the curvature interpolation reads on ``[s_lo, s_hi]`` is zero."""
+    n = int(params[P_N])
+    i_lo = int(math.floor((s_lo - params[P_S0]) / params[P_DS]))
+    i_hi = int(math.floor((s_hi - params[P_S0]) / params[P_DS])) + 1
+    i_lo = min(max(i_lo, 0), n - 1)
+    i_hi = min(max(i_hi, 0), n - 1)
+    return _next_curved(params, i_lo) > i_hi
 
 
 @njit
@@ -228,6 +249,8 @@ def _reference(params, state, s):  # type: ignore[no-untyped-def]
         return _lane_offset(params, state, s)
     # off-tracking builds up over the combination's length: curvature averaged behind s
     window = params[P_LENGTH]
+    if _straight_between(params, s - window, s):
+        return _lane_offset(params, state, s)  # the average below is exactly 0
     n_avg = max(int(window / params[P_DS]), 1)
     acc = 0.0
     for j in range(n_avg + 1):
@@ -372,13 +395,16 @@ def _acceleration_demand(params, state, t, s_front, v, lane_now):  # type: ignor
     i0 = int(state[S_IDX])
     lag = v / params[P_KV]  # distance the P-controller trails its target by
     steps = int(preview / ds) + 1
-    for j in range(steps):
-        i = i0 + j
+    # the samples i0 .. i0 + steps - 1 with nonzero curvature (straight ones are skipped)
+    i = _next_curved(params, i0) if i0 >= 0 else i0
+    while i < i0 + steps:
         if i >= n:
             break
         kappa = abs(_col(params, C_K, i))
+        here = i
+        i = _next_curved(params, i + 1) if i + 1 >= 0 else i + 1
         if kappa > 1e-6:
-            dist = params[P_S0] + i * ds - s_front - lag
+            dist = params[P_S0] + here * ds - s_front - lag
             vc2 = alat / kappa + 2.0 * adec * max(dist, 0.0)
             if vc2 < v_target * v_target:
                 v_target = math.sqrt(vc2)

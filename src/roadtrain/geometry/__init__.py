@@ -16,8 +16,10 @@ from roadtrain.geometry.boxes import (
     lateral_half_extent,
     lateral_margins,
     min_gaps,
+    min_gaps_batch_kernel,
     min_gaps_kernel,
     nearest_users,
+    nearest_users_batch,
     pairwise_gaps,
     pairwise_gaps_kernel,
 )
@@ -34,8 +36,10 @@ __all__ = [
     "lateral_half_extent",
     "lateral_margins",
     "min_gaps",
+    "min_gaps_batch_kernel",
     "min_gaps_kernel",
     "nearest_users",
+    "nearest_users_batch",
     "pairwise_gaps",
     "pairwise_gaps_kernel",
 ]

@@ -296,6 +296,66 @@ def min_gaps_kernel(
 
 
 @numba.njit(cache=True)
+def min_gaps_batch_kernel(
+    units: FloatArray, users: FloatArray, gaps: FloatArray, nearest: IntArray
+) -> None:
+    """:func:`min_gaps_kernel` for ``C`` vehicles (candidates) against the same users: fill
+    ``gaps (C, T, U)`` [m] and ``nearest (C, T, U)`` in place from ``units (C, T, U, 5)`` and
+    ``users (T, N, 5)``.
+
+    The users' cos/sin and circumscribed radii are computed once per step for every
+    candidate. Broad phase: a pair is skipped when the circumscribed circles are apart by more
+    than the best gap found so far (``|c| - R_a - R_b`` bounds the gap from below, so a skipped
+    pair can neither be nearer nor tie), the nearest user of the previous step tried first;
+    only the pairs left get the exact separating-axis gap. The result equals the least gap of
+    every pair (:func:`pairwise_gaps_kernel`) exactly, ties to the lowest user index.
+    """
+    c_n, t_n, u_n, n_n = units.shape[0], units.shape[1], units.shape[2], users.shape[1]
+    oc = np.empty((t_n, n_n))
+    os_ = np.empty((t_n, n_n))
+    orad = np.empty((t_n, n_n))
+    for t in range(t_n):
+        for j in range(n_n):
+            h = users[t, j, 2]
+            oc[t, j] = math.cos(h)
+            os_[t, j] = math.sin(h)
+            orad[t, j] = 0.5 * math.sqrt(users[t, j, 3] ** 2 + users[t, j, 4] ** 2)
+    previous = np.empty(u_n, dtype=np.int64)
+    for c in range(c_n):
+        previous[:] = -1
+        for t in range(t_n):
+            for u in range(u_n):
+                ax = units[c, t, u, 0]
+                ay = units[c, t, u, 1]
+                hla = 0.5 * units[c, t, u, 3]
+                hwa = 0.5 * units[c, t, u, 4]
+                rad = math.sqrt(hla * hla + hwa * hwa)
+                ca = math.cos(units[c, t, u, 2])
+                sa = math.sin(units[c, t, u, 2])
+                best = np.inf
+                arg = -1
+                first = previous[u]
+                for k in range(-1, n_n):
+                    j = first if k < 0 else k
+                    if j < 0 or (k >= 0 and j == first):
+                        continue
+                    dx = users[t, j, 0] - ax
+                    dy = users[t, j, 1] - ay
+                    reach = rad + orad[t, j] + max(best, 0.0)
+                    if dx * dx + dy * dy > reach * reach:
+                        continue
+                    g = _gap_cs(ax, ay, ca, sa, hla, hwa, users[t, j, 0], users[t, j, 1],
+                                oc[t, j], os_[t, j], 0.5 * users[t, j, 3],
+                                0.5 * users[t, j, 4])  # fmt: skip
+                    if g < best or (g == best and j < arg):
+                        best = g
+                        arg = j
+                gaps[c, t, u] = best
+                nearest[c, t, u] = arg
+                previous[u] = arg
+
+
+@numba.njit(cache=True)
 def pairwise_gaps_kernel(units: FloatArray, users: FloatArray, out: FloatArray) -> None:
     """Fill ``out (T, U, N)`` [m] with every unit-user gap in place (compiled, no validation)."""
     t_n, u_n, n_n = units.shape[0], units.shape[1], users.shape[1]
@@ -369,6 +429,22 @@ def nearest_users(units: ArrayLike, users: ArrayLike) -> tuple[FloatArray, IntAr
     gaps = np.empty(u.shape[:2])
     index = np.empty(u.shape[:2], dtype=np.int64)
     min_gaps_kernel(u, o, gaps, index)
+    return gaps, index
+
+
+def nearest_users_batch(units: ArrayLike, users: ArrayLike) -> tuple[FloatArray, IntArray]:
+    """:func:`nearest_users` for ``C`` vehicles at once: ``units (C, T, U, 5)`` against
+    ``users (T, N, 5)``; returns ``gaps (C, T, U)`` [m] (``+inf``: no user) and the index of
+    the nearest user ``(C, T, U)`` (-1: none), equal to the least of every pair's gap."""
+    u = as_boxes(units, "units", ndim=4)
+    o = as_boxes(users, "users", ndim=3)
+    if u.shape[1] != o.shape[0]:
+        raise RoadtrainValidationError(
+            "users.shape", o.shape, f"needs as many steps as units ({u.shape[1]})"
+        )
+    gaps = np.empty(u.shape[:3])
+    index = np.empty(u.shape[:3], dtype=np.int64)
+    min_gaps_batch_kernel(u, o, gaps, index)
     return gaps, index
 
 

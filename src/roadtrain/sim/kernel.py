@@ -234,6 +234,20 @@ def run_batch(x0s, t0, dt, n_steps, nq, base_substeps, tau_per_speed, v_eps, ctr
                    axles[b], poses[b], fast, fast_q)
         status[b] = s
         done[b] = d
+
+
+@numba.njit(cache=True)
+def run_batch_serial(x0s, t0, dt, n_steps, nq, base_substeps, tau_per_speed, v_eps,
+                     ctrl_params, ctrl_states, unit_real, unit_int, axle_real, axle_int,
+                     tyre_params, scalars, n_inputs, recording, xs, us, units, axles, poses,
+                     status, done, fast, fast_q):
+    for b in range(x0s.shape[0]):
+        s, d = run(x0s[b], t0, dt, n_steps, nq, base_substeps, tau_per_speed, v_eps,
+                   ctrl_params[b], ctrl_states[b], unit_real, unit_int, axle_real, axle_int,
+                   tyre_params, scalars, n_inputs, recording, xs[b], us[b], units[b],
+                   axles[b], poses[b], fast, fast_q)
+        status[b] = s
+        done[b] = d
 """
 
 
@@ -384,8 +398,11 @@ class Kernel:
         record: bool = True,
         base_substeps: int = 1,
         t0: float = 0.0,
+        parallel: bool = True,
     ) -> dict[str, Any]:
-        """``len(x0s)`` runs in parallel; every array gains a leading batch axis."""
+        """``len(x0s)`` runs in parallel (``parallel=False``: one after the other in one
+        compiled loop, no thread launch, for small batches on a busy machine); every array
+        gains a leading batch axis."""
         n_batch, nx = x0s.shape
         n_units, n_axles = arrays[0].shape[0], arrays[2].shape[0]
         rows = n_steps + 1 if record else 1
@@ -401,7 +418,8 @@ class Kernel:
             "done": np.zeros(n_batch, dtype=np.int64),
         }
         module, fast, fast_q = self._select(arrays, int(nx), int(n_inputs))
-        module.run_batch(
+        runner = module.run_batch if parallel else module.run_batch_serial
+        runner(
             np.ascontiguousarray(x0s, dtype=float),
             float(t0),
             float(dt),

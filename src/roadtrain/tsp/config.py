@@ -109,6 +109,11 @@ class TSPConfig:
         the front beyond the distance covered at the present speed over the horizon).
     weights
         Cost weights of the arbiter.
+    parallel
+        Run the candidates on numba's threads. Off by default: a cycle's few candidates run
+        faster in one compiled loop than with a thread launch per call, most of all on a busy
+        machine (``benchmarks/bench_tsp.py`` times both); worth it for many situations in one
+        :meth:`~roadtrain.tsp.TrafficSituationPredictor.predict_many` call.
     """
 
     horizon: float = quantity("s", default=10.0)
@@ -125,6 +130,7 @@ class TSPConfig:
     window_behind: float = quantity("m", default=60.0)
     window_ahead: float = quantity("m", default=150.0)
     weights: CostWeights = CostWeights()
+    parallel: bool = False
 
     def __post_init__(self) -> None:
         for name in ("horizon", "dt", "cycle", "max_steer", "max_steer_rate", "friction"):

@@ -24,7 +24,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-from roadtrain.geometry import nearest_users
+from roadtrain.geometry import min_gaps_batch_kernel
 
 __all__ = ["CONSTRAINTS", "Margins", "check"]
 
@@ -112,8 +112,14 @@ def check(
     gaps = np.full((n_c, n_t, n_u), np.inf)
     nearest = np.full((n_c, n_t, n_u), -1, dtype=np.int64)
     if users.shape[1] > 0:
-        for c in range(n_c):
-            gaps[c], nearest[c] = nearest_users(unit_boxes[c], users)
+        # every candidate in one compiled call (broad phase, then the exact gap; a diverged
+        # candidate's NaN boxes give +inf here and are flagged by the kernel status)
+        min_gaps_batch_kernel(
+            np.ascontiguousarray(unit_boxes, dtype=float),
+            np.ascontiguousarray(users, dtype=float),
+            gaps,
+            nearest,
+        )
     values[:, 3] = gaps.min(axis=2) - gap_margin
     steer = inputs[..., 0]
     values[:, 4] = max_steer - np.abs(steer)

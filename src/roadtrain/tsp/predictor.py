@@ -19,7 +19,13 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from roadtrain.driver import DriverParameters, RoadSamples, TwoPointDriver, lvc_driver
+from roadtrain.driver import (
+    DriverParameters,
+    LeadObject,
+    RoadSamples,
+    TwoPointDriver,
+    lvc_driver,
+)
 from roadtrain.driver import kernel as K
 from roadtrain.driver.controller import run_rows
 from roadtrain.errors import RoadtrainValidationError
@@ -143,6 +149,7 @@ class TrafficSituationPredictor:
                 "model", model.name, "candidates need the one-track model"
             )
         self.model = model
+        self.system = model.system  # one System: its compiled forms are built once
         self.samples = road
         self.parameters = parameters or lvc_driver()
         self.config = config or TSPConfig()
@@ -152,9 +159,41 @@ class TrafficSituationPredictor:
         self.lateral_limit = float(lim)
         self.box_geo, self.axle_geo = vehicle_geometry(model.combination)
         self.driver = TwoPointDriver(model, road, self.parameters, lane_id=road.lane_ids[0])
+        # the vehicle and driver block of every cycle's row (header without leads, weights)
+        fixed = self.driver.params()[: int(self.driver._params[K.P_ROAD])]
+        fixed[K.P_LEAD : K.P_LEAD + 1] = 0.0
+        fixed[K.P_LEADS : K.HEADER] = 0.0
+        self._fixed = fixed
         self._eye = float(self.driver._params[K.P_EYE])
         self._front = float(self.driver._params[K.P_FRONT])
         self._length = float(self.driver._params[K.P_LENGTH])
+
+    def driver_row(
+        self, window: RoadSamples, lane_id: int, leads: Sequence[LeadObject]
+    ) -> FloatArray:
+        """The packed driver row of a cycle: this predictor's vehicle and driver block with
+        the road ``window``, start lane ``lane_id`` and ``leads`` filled in, equal to
+        ``TwoPointDriver(model, window, parameters, lane_id=lane_id, leads=leads).params()``
+        without building a driver (and its vehicle block) every cycle."""
+        if len(leads) > K.MAX_LEADS:
+            raise RoadtrainValidationError(
+                "leads", len(leads), f"at most {K.MAX_LEADS} lead objects"
+            )
+        fixed = self._fixed
+        head = fixed.copy()
+        head[K.P_N] = len(window.x)
+        head[K.P_NL] = len(window.lane_ids)
+        head[K.P_DS] = window.ds
+        head[K.P_S0] = window.s0
+        head[K.P_LANE0] = window.lane_index(lane_id)
+        head[K.P_LEAD] = len(leads)
+        for j, lead in enumerate(leads):
+            row = K.P_LEADS + K.LEAD_SIZE * j
+            head[row] = lead.position
+            head[row + 1] = lead.speed
+            head[row + 2] = lead.acceleration
+            head[row + 3] = -1 if lead.lane_id == 0 else window.lane_index(lead.lane_id)
+        return np.concatenate([head, window.pack()])
 
     def initial_driver_state(self, lane_id: int, x: FloatArray) -> FloatArray:
         """Driver state for a vehicle in ``lane_id`` at state ``x`` (clock at 0, full road)."""
@@ -210,30 +249,26 @@ class TrafficSituationPredictor:
             r += p[2].shape[0]
         states = np.concatenate([p[3] for p in prepared])
         x0s = np.concatenate([p[4] for p in prepared])
-        k1 = cfg.cycle_steps
-        first = run_rows(self.model, rows, x0s, states, duration=cfg.cycle, dt=cfg.dt)
+        # the driver state after the first control cycle, which the loop carries on: a short
+        # unrecorded run of the same rows (the kernel is deterministic, so it is the state the
+        # full run passes through at that time)
         next_all = states.copy()
-        rest = run_rows(
-            self.model,
-            rows,
-            first["xs"][:, -1],
-            states,
-            duration=cfg.horizon - cfg.cycle,
-            dt=cfg.dt,
-            t0=cfg.cycle,
-        )
-
-        def joined(key: str) -> FloatArray:
-            return np.concatenate([first[key][:, :k1], rest[key]], axis=1)
-
-        raw = {k: joined(k) for k in ("xs", "us", "units", "axles", "poses")}
-        ok_all = (first["status"] == 0) & (rest["status"] == 0)
+        run_rows(
+            self.system, rows, x0s, next_all, duration=cfg.cycle, dt=cfg.dt, record=False,
+            parallel=cfg.parallel,
+        )  # fmt: skip
+        # the whole horizon in one uninterrupted run, as an open-loop simulation would do it
+        raw = run_rows(
+            self.system, rows, x0s, states, duration=cfg.horizon, dt=cfg.dt,
+            parallel=cfg.parallel,
+        )  # fmt: skip
+        ok_all = raw["status"] == 0
         t_cand = (_time.perf_counter() - tic) / len(situations)
         out = []
         r = 0
         for sit, (cands, base, _, _, _, offset) in zip(situations, prepared, strict=True):
             n = len(cands)
-            part = {k: v[r : r + n] for k, v in raw.items()}
+            part = {k: raw[k][r : r + n] for k in ("xs", "us", "units", "axles", "poses")}
             out.append(
                 self._evaluate(
                     sit, cands, base, part, states[r : r + n], next_all[r : r + n],
@@ -250,8 +285,7 @@ class TrafficSituationPredictor:
         speed = float(x[self.model.nq])
         win, offset = self.window(driver_state, speed)
         target = win.lane_ids[int(driver_state[K.S_TARGET])]
-        driver = TwoPointDriver(self.model, win, self.parameters, lane_id=target, leads=users.leads)
-        base = driver._params
+        base = self.driver_row(win, target, users.leads)
         state = rebase_state(driver_state, -now)
         state[K.S_IDX] = min(max(int(state[K.S_IDX]) - offset, 0), len(win.x) - 1)
         cands, rows, states = candidate_rows(

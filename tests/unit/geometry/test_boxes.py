@@ -19,6 +19,7 @@ from roadtrain.geometry import (
     lateral_margins,
     min_gaps,
     nearest_users,
+    nearest_users_batch,
     pairwise_gaps,
 )
 
@@ -256,3 +257,28 @@ def test_a_trailer_overlap_at_one_step_is_flagged_there_only() -> None:
     assert np.all(gaps[:, :3] > 0.0) and np.all(gaps[:, 0] > 10.0)
     np.testing.assert_allclose(np.delete(gaps[:, 3], 120), 1.0, atol=1e-12)
     assert index[120, 3] == 0
+
+
+def test_batch_broad_phase_equals_checking_every_pair() -> None:
+    """The broad phase of :func:`nearest_users_batch` (circumscribed circles against the best
+    gap so far) skips only pairs that cannot be nearest: the gaps and the nearest user equal
+    the least and first argmin of every pair's exact gap (:func:`pairwise_gaps`), bit for bit,
+    on scenes with overlaps, near misses and far users."""
+    rng = np.random.default_rng(7)
+    n_c, n_t, n_u, n_n = 5, 30, 4, 25
+    units = _random_boxes(rng, n_c * n_t * n_u, 30.0).reshape(n_c, n_t, n_u, 5)
+    users = _random_boxes(rng, n_t * n_n, 60.0).reshape(n_t, n_n, 5)
+    users[:, 3] = users[:, 2]  # a duplicate user: ties go to the lower index
+    gaps, nearest = nearest_users_batch(units, users)
+    assert np.any(gaps < 0.0) and np.any(gaps > 5.0)
+    for c in range(n_c):
+        every = pairwise_gaps(units[c], users)
+        np.testing.assert_array_equal(gaps[c], every.min(axis=2))
+        np.testing.assert_array_equal(nearest[c], every.argmin(axis=2))
+        single, index = nearest_users(units[c], users)
+        np.testing.assert_array_equal(gaps[c], single)
+        np.testing.assert_array_equal(nearest[c], index)
+    empty, none = nearest_users_batch(units, np.zeros((n_t, 0, 5)))
+    assert np.all(np.isinf(empty)) and np.all(none == -1)
+    with pytest.raises(RoadtrainValidationError, match="users.shape"):
+        nearest_users_batch(units, users[:-1])

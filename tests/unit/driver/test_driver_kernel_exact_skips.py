@@ -1,0 +1,48 @@
+"""The driver kernel's shortcuts change no result: the curvature scans skip straight road
+(next-curved-sample column) and give the same run, bit for bit, as scanning every sample."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from roadtrain.driver import DriverMode, ModeSchedule, RoadSamples, TwoPointDriver
+from roadtrain.driver import kernel as K
+from roadtrain.driver.controller import run_rows
+from roadtrain.road import Arc, Line, ReferenceLine
+
+
+def _curvy_road():  # type: ignore[no-untyped-def]
+    from roadtrain.driver import straight_road
+
+    road = straight_road(2, length=900.0)
+    # straight, left curve, straight, right curve, straight: scans cross both kinds of road
+    line = ReferenceLine.chain(
+        [Line(length=200.0), Arc(length=150.0, curvature=1 / 300.0), Line(length=150.0),
+         Arc(length=150.0, curvature=-1 / 400.0), Line(length=250.0)]
+    )  # fmt: skip
+    return type(road)(reference_line=line, lane_sections=road.lane_sections, name="curvy")
+
+
+def test_skipping_straight_samples_gives_the_same_run_bit_for_bit(a_double):
+    samples = RoadSamples.from_road(_curvy_road())
+    driver = TwoPointDriver(
+        a_double, samples, lane_id=-2, schedule=ModeSchedule.of((3.0, DriverMode.LANE_CHANGE_LEFT))
+    )
+    row = driver.params()
+    n, nl = int(row[K.P_N]), int(row[K.P_NL])
+    column = int(row[K.P_ROAD]) + (K.C_LANES + 2 * nl) * n
+    next_curved = row[column : column + n]
+    curvature = samples.curvature
+    # the column: first sample at or after each one with nonzero curvature
+    for i in (0, 150, 199, 200, 260, 349, 350, 420, 899):
+        later = np.flatnonzero(curvature[i:] != 0.0)
+        assert next_curved[i] == (i + later[0] if later.size else n)
+    brute = row.copy()
+    brute[column : column + n] = np.arange(n)  # every sample scanned, as before the column
+    x0 = np.stack([driver.vehicle_state(22.0)] * 2)
+    states = np.stack([driver.initial_state()] * 2)
+    out = run_rows(a_double, np.stack([row, brute]), x0, states, duration=40.0, dt=0.05)
+    assert np.ptp(out["xs"][0, :, 0]) > 800.0  # it drove through both curves
+    np.testing.assert_array_equal(out["xs"][0], out["xs"][1])
+    np.testing.assert_array_equal(out["us"][0], out["us"][1])
+    np.testing.assert_array_equal(states[0], states[1])
