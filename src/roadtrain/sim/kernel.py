@@ -447,9 +447,7 @@ class Kernel:
 
 
 @functools.cache
-def kernel_for(
-    dynamics: Callable[..., Any], output: Any, update: Any, hold: Any = None
-) -> Kernel:
+def kernel_for(dynamics: Callable[..., Any], output: Any, update: Any, hold: Any = None) -> Kernel:
     """The kernel specialised for a generic ``dynamics`` function and a controller pair.
 
     For the equations :mod:`roadtrain.sim.fast_rhs` can compile (the one-track model), the

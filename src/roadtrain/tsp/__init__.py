@@ -6,7 +6,7 @@ pbs, viz or cli.
 
 from roadtrain.tsp.arbiter import Choice, choose
 from roadtrain.tsp.candidates import Candidate, Manoeuvre
-from roadtrain.tsp.config import CostWeights, TSPConfig, lateral_limit
+from roadtrain.tsp.config import CostWeights, TrafficModel, TSPConfig, lateral_limit
 from roadtrain.tsp.constraints import CONSTRAINTS, Margins
 from roadtrain.tsp.predictor import (
     CycleResult,
@@ -26,6 +26,7 @@ __all__ = [
     "Margins",
     "Situation",
     "TSPConfig",
+    "TrafficModel",
     "TrafficSituationPredictor",
     "UserForecast",
     "choose",

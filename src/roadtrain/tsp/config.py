@@ -10,6 +10,7 @@ conservative; the limit is held inside the 10 % band.
 
 from __future__ import annotations
 
+import enum
 import math
 from dataclasses import dataclass
 
@@ -17,13 +18,36 @@ from roadtrain.errors import RoadtrainValidationError
 from roadtrain.quantities import check_nonnegative, check_positive, quantity
 from roadtrain.units import G
 
-__all__ = ["TSPConfig", "CostWeights", "lateral_limit", "ONE_TRACK_ERROR", "VALIDITY_BOUND"]
+__all__ = [
+    "TSPConfig",
+    "CostWeights",
+    "TrafficModel",
+    "lateral_limit",
+    "ONE_TRACK_ERROR",
+    "VALIDITY_BOUND",
+]
 
 #: Largest relative under-prediction of the peak lateral acceleration by the one-track model
 #: inside :data:`VALIDITY_BOUND` (project validity study, <= 10 % up to ~0.25 g).
 ONE_TRACK_ERROR = 0.10
 #: Lateral acceleration [m/s^2] up to which :data:`ONE_TRACK_ERROR` holds (0.25 g).
 VALIDITY_BOUND = 0.25 * G
+
+
+class TrafficModel(enum.Enum):
+    """How the cycle predicts the other road users against each candidate.
+
+    ``FORECAST``: the forecast given to the cycle (:func:`~roadtrain.tsp.forecast_users`,
+    constant acceleration by default), the same for every candidate: road users do not react
+    to the subject. ``CONDITIONED_IDM``: for each candidate, an IDM rollout in which the
+    subject's unit boxes stand where the candidate puts them
+    (:class:`~roadtrain.traffic.ConditionedIDMPredictor`), so a lane change that makes a
+    follower brake is seen (the ``follower_braking`` constraint) and the gaps are checked
+    against the reacting traffic.
+    """
+
+    FORECAST = "forecast"
+    CONDITIONED_IDM = "conditioned-idm"
 
 
 def lateral_limit(srt: float, *, safety_factor: float = 1.5) -> float:
@@ -109,6 +133,15 @@ class TSPConfig:
         the front beyond the distance covered at the present speed over the horizon).
     weights
         Cost weights of the arbiter.
+    traffic
+        How road users are predicted per candidate (:class:`TrafficModel`). Default
+        ``FORECAST``: road users that do not react to the subject are the conservative case
+        for the gap check (a follower keeps closing in on a cutting-in trailer), while the
+        conditioned IDM assumes that followers yield, up to ``comfortable_deceleration``; it
+        also costs one IDM rollout per candidate each cycle.
+    comfortable_deceleration
+        Hardest braking [m/s^2] a candidate may impose on another road user (conditioned IDM:
+        deceleration beyond what the user would do without the subject).
     parallel
         Run the candidates on numba's threads. Off by default: a cycle's few candidates run
         faster in one compiled loop than with a thread launch per call, most of all on a busy
@@ -130,10 +163,20 @@ class TSPConfig:
     window_behind: float = quantity("m", default=60.0)
     window_ahead: float = quantity("m", default=150.0)
     weights: CostWeights = CostWeights()
+    traffic: TrafficModel = TrafficModel.FORECAST
+    comfortable_deceleration: float = quantity("m/s^2", default=2.0)
     parallel: bool = False
 
     def __post_init__(self) -> None:
-        for name in ("horizon", "dt", "cycle", "max_steer", "max_steer_rate", "friction"):
+        for name in (
+            "horizon",
+            "dt",
+            "cycle",
+            "max_steer",
+            "max_steer_rate",
+            "friction",
+            "comfortable_deceleration",
+        ):
             check_positive(name, getattr(self, name))
         for name in (
             "gap_margin",
@@ -144,6 +187,10 @@ class TSPConfig:
             "window_ahead",
         ):
             check_nonnegative(name, getattr(self, name))
+        if not isinstance(self.traffic, TrafficModel):
+            raise RoadtrainValidationError(
+                "traffic", self.traffic, f"must be one of {[m.name for m in TrafficModel]}"
+            )
         lim = self.lateral_acceleration_limit
         if not (math.isnan(lim) or lim > 0.0):
             raise RoadtrainValidationError(

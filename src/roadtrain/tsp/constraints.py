@@ -12,6 +12,8 @@ name                      unit     margin
 ``steering_angle``        rad      limit - ``|delta|`` (road-wheel angle)
 ``steering_rate``         rad/s    limit - ``|d delta / dt|``
 ``friction``              -        ``1 - max over axles of sqrt(F_x^2 + F_y^2) / (mu F_z)``
+``follower_braking``      m/s^2    comfortable limit - hardest braking the candidate imposes on
+                                   another road user (conditioned IDM; else the limit itself)
 ========================  =======  =================================================================
 
 The gaps are exact oriented-box gaps (separating-axis theorem, :mod:`roadtrain.geometry`).
@@ -25,6 +27,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from roadtrain.geometry import min_gaps_batch_kernel
+from roadtrain.tsp.kernels import fill_margins
 
 __all__ = ["CONSTRAINTS", "Margins", "check"]
 
@@ -39,8 +42,9 @@ CONSTRAINTS = (
     "steering_angle",
     "steering_rate",
     "friction",
+    "follower_braking",
 )
-UNITS = ("m/s^2", "m", "m", "m", "rad", "rad/s", "-")
+UNITS = ("m/s^2", "m", "m", "m", "rad", "rad/s", "-", "m/s^2")
 
 _AY = 7  # unit_out column of the lateral acceleration (models.one_track_equations)
 _FX, _FY, _FZ = 1, 2, 3  # axle_out columns
@@ -87,6 +91,8 @@ def check(
     max_steer: float,
     max_steer_rate: float,
     friction: float,
+    imposed_braking: FloatArray | None = None,
+    comfortable_deceleration: float = 2.0,
 ) -> Margins:
     """Margins of every candidate at every step (shapes: ``C`` candidates, ``T`` steps).
 
@@ -101,33 +107,42 @@ def check(
     road, corridor
         Corner and axle-end margins to the road edges and the lane corridor ``(C, T)`` [m].
     users
-        Road user boxes ``(T, N, 5)``.
+        Road user boxes ``(T, N, 5)``, or per candidate ``(C, T, N, 5)``.
+    imposed_braking
+        Hardest deceleration each candidate imposes on another road user at each step
+        ``(C, T)`` [m/s^2] (none: 0), against ``comfortable_deceleration`` [m/s^2].
     """
     n_c, n_t, n_u = unit_boxes.shape[:3]
     values = np.empty((n_c, len(CONSTRAINTS), n_t))
-    ay = np.abs(units_out[..., _AY]).max(axis=2)
-    values[:, 0] = lateral_limit - ay
-    values[:, 1] = road - edge_margin
-    values[:, 2] = corridor - edge_margin
     gaps = np.full((n_c, n_t, n_u), np.inf)
     nearest = np.full((n_c, n_t, n_u), -1, dtype=np.int64)
-    if users.shape[1] > 0:
+    units = np.ascontiguousarray(unit_boxes, dtype=float)
+    if users.ndim == 4:
+        for c in range(n_c):  # road users that react to each candidate
+            if users.shape[2] > 0:
+                min_gaps_batch_kernel(
+                    units[c : c + 1],
+                    np.ascontiguousarray(users[c], dtype=float),
+                    gaps[c : c + 1],
+                    nearest[c : c + 1],
+                )
+    elif users.shape[1] > 0:
         # every candidate in one compiled call (broad phase, then the exact gap; a diverged
         # candidate's NaN boxes give +inf here and are flagged by the kernel status)
-        min_gaps_batch_kernel(
-            np.ascontiguousarray(unit_boxes, dtype=float),
-            np.ascontiguousarray(users, dtype=float),
-            gaps,
-            nearest,
-        )
-    values[:, 3] = gaps.min(axis=2) - gap_margin
-    steer = inputs[..., 0]
-    values[:, 4] = max_steer - np.abs(steer)
-    rate = np.zeros_like(steer)
-    rate[:, 1:] = np.diff(steer, axis=1) / dt
-    rate[:, 0] = rate[:, 1] if n_t > 1 else 0.0
-    values[:, 5] = max_steer_rate - np.abs(rate)
-    fz = np.maximum(axles_out[..., _FZ], 1.0)
-    use = np.hypot(axles_out[..., _FX], axles_out[..., _FY]) / (friction * fz)
-    values[:, 6] = 1.0 - use.max(axis=2)
+        min_gaps_batch_kernel(units, np.ascontiguousarray(users, dtype=float), gaps, nearest)
+    limits = np.array(
+        [lateral_limit, gap_margin, edge_margin, max_steer, max_steer_rate, friction, dt]
+    )
+    fill_margins(
+        np.ascontiguousarray(units_out),
+        np.ascontiguousarray(axles_out),
+        np.ascontiguousarray(inputs[..., 0]),
+        np.ascontiguousarray(road),
+        np.ascontiguousarray(corridor),
+        gaps,
+        limits,
+        values,
+    )
+    braking = np.zeros((n_c, n_t)) if imposed_braking is None else imposed_braking
+    values[:, 7] = comfortable_deceleration - braking
     return Margins(values=values, unit_gaps=gaps, nearest=nearest)

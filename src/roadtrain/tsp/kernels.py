@@ -25,7 +25,7 @@ from roadtrain.driver.kernel import (
 )
 from roadtrain.jit import njit
 
-__all__ = ["road_margins"]
+__all__ = ["road_margins", "fill_margins", "unit_frenet"]
 
 
 @njit
@@ -133,3 +133,61 @@ def road_margins(  # type: ignore[no-untyped-def]
             c_right = _lane_centre(params, lo, s_ref) - 0.5 * _lane_width(params, lo, s_ref)
             c_left = _lane_centre(params, hi, s_ref) + 0.5 * _lane_width(params, hi, s_ref)
             corridor[c, t] = min(c_left - d_max, d_min - c_right)
+
+
+@njit
+def fill_margins(  # type: ignore[no-untyped-def]
+    units_out, axles_out, steer, road, corridor, gaps, limits, values
+):
+    """Fill the margins ``values (C, K, T)`` of :mod:`roadtrain.tsp.constraints` in place.
+
+    ``units_out (C, T, U, .)`` and ``axles_out (C, T, A, .)`` are the recorded model outputs
+    (lateral acceleration in unit column 7; ``F_x, F_y, F_z`` in axle columns 1-3), ``steer
+    (C, T)`` the road-wheel angle [rad], ``road`` / ``corridor (C, T)`` the corner and axle-end
+    margins [m], ``gaps (C, T, U)`` each unit's least gap to a road user [m]; ``limits`` holds
+    ``[lateral limit, gap margin, edge margin, max steer, max steer rate, friction, dt]``. The
+    steering rate is the backward difference (the first step takes the second's).
+    """
+    n_c, n_t, n_u = units_out.shape[0], units_out.shape[1], units_out.shape[2]
+    n_a = axles_out.shape[2]
+    a_lim, g_margin, e_margin = limits[0], limits[1], limits[2]
+    d_max, r_max, mu, dt = limits[3], limits[4], limits[5], limits[6]
+    for c in range(n_c):
+        for t in range(n_t):
+            ay = 0.0
+            gap = math.inf
+            for u in range(n_u):
+                ay = max(ay, abs(units_out[c, t, u, 7]))
+                gap = min(gap, gaps[c, t, u])
+            use = -math.inf
+            for a in range(n_a):
+                fz = max(axles_out[c, t, a, 3], 1.0)
+                use = max(use, math.hypot(axles_out[c, t, a, 1], axles_out[c, t, a, 2]) / (mu * fz))
+            if n_t > 1:
+                k = t if t > 0 else 1
+                rate = (steer[c, k] - steer[c, k - 1]) / dt
+            else:
+                rate = 0.0
+            values[c, 0, t] = a_lim - ay
+            values[c, 1, t] = road[c, t] - e_margin
+            values[c, 2, t] = corridor[c, t] - e_margin
+            values[c, 3, t] = gap - g_margin
+            values[c, 4, t] = d_max - abs(steer[c, t])
+            values[c, 5, t] = r_max - abs(rate)
+            values[c, 6, t] = 1.0 - use
+
+
+@njit
+def unit_frenet(params, boxes, frenet):  # type: ignore[no-untyped-def]
+    """Fill ``frenet (C, T, U, 3)`` with each unit box centre's station [m], left offset [m]
+    and heading relative to the road [rad] on the road block of ``params``, from ``boxes
+    (C, T, U, 5)`` (localised as in :func:`road_margins`: local search from the last step)."""
+    n_c, n_t, n_u = boxes.shape[0], boxes.shape[1], boxes.shape[2]
+    for c in range(n_c):
+        for u in range(n_u):
+            guess = _global_index(params, boxes[c, 0, u, 0], boxes[c, 0, u, 1])
+            for t in range(n_t):
+                s, d, guess = _localise(params, boxes[c, t, u, 0], boxes[c, t, u, 1], guess)
+                frenet[c, t, u, 0] = s
+                frenet[c, t, u, 1] = d
+                frenet[c, t, u, 2] = boxes[c, t, u, 2] - _interp(params, C_H, s)

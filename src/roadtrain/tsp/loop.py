@@ -298,7 +298,7 @@ class DriveLoop:
             secs.append(_time.perf_counter() - tic)
             stages["traffic"].append(t_traffic)
             for key, value in result.timings.items():
-                stages[key].append(value)
+                stages.setdefault(key, []).append(value)
             c = result.choice.index
             previous = result.chosen.manoeuvre
             # actuation: the chosen candidate's first cycle as requests, through the allocation

@@ -33,10 +33,10 @@ from roadtrain.geometry import nearest_users
 from roadtrain.models.rollover import static_rollover_threshold
 from roadtrain.tsp.arbiter import Choice, choose
 from roadtrain.tsp.candidates import Candidate, Manoeuvre, candidate_rows, rebase_state
-from roadtrain.tsp.config import TSPConfig, lateral_limit
+from roadtrain.tsp.config import TrafficModel, TSPConfig, lateral_limit
 from roadtrain.tsp.constraints import CONSTRAINTS, Margins, check
-from roadtrain.tsp.kernels import road_margins
-from roadtrain.tsp.traffic_forecast import UserForecast, stretch
+from roadtrain.tsp.kernels import road_margins, unit_frenet
+from roadtrain.tsp.traffic_forecast import UserForecast, conditioned_forecast, stretch
 
 __all__ = ["TrafficSituationPredictor", "CycleResult", "Situation", "vehicle_geometry"]
 
@@ -278,6 +278,17 @@ class TrafficSituationPredictor:
             r += n
         return out
 
+    def _lag_gap(self, boxes: FloatArray, speed: FloatArray, now: FloatArray) -> FloatArray:
+        """The lag gap a careful driver leaves when cutting in: each road user's box
+        ``(T, M, 5)`` stretched forward by its speed ``(T, M)`` times the time gap, but not
+        beyond where it already is now (a follower that closed in by itself makes no candidate
+        infeasible); ``now`` holds the subject's unit boxes now ``(1, U, 5)``."""
+        cfg = self.config
+        now_gap = nearest_users(boxes[:1], now)[0][0]  # (M,)
+        room = np.maximum(now_gap - cfg.gap_margin, 0.0)
+        allowed = np.minimum(cfg.time_gap, room / np.maximum(speed[0], 0.1))
+        return stretch(boxes, speed, allowed)
+
     def _prepare(self, sit: Situation) -> tuple[Any, ...]:
         """Candidates, base row, rows, states, start states and window offset of a situation."""
         cfg = self.config
@@ -340,14 +351,26 @@ class TrafficSituationPredictor:
                 "users.boxes", users.boxes.shape, f"needs {n_t} steps (the prediction grid)"
             )
         user_boxes = users.boxes
-        if cfg.time_gap > 0.0 and users.speed is not None and users.n_boxes:
-            # the lag gap a careful driver leaves when cutting in: each road user's box is
-            # stretched forward by speed x time gap, but not beyond where it already is now (a
-            # follower that closed in by itself makes no candidate infeasible)
-            now_gap = nearest_users(users.boxes[:1], boxes[0, :1])[0][0]  # (M,)
-            room = np.maximum(now_gap - cfg.gap_margin, 0.0)
-            allowed = np.minimum(cfg.time_gap, room / np.maximum(users.speed[0], 0.1))
-            user_boxes = stretch(users.boxes, users.speed, allowed)
+        imposed = None
+        extra_timings: dict[str, float] = {}
+        if (
+            cfg.traffic is TrafficModel.CONDITIONED_IDM
+            and users.snapshot is not None
+            and users.n_boxes
+        ):
+            tic = _time.perf_counter()
+            frenet = np.empty(boxes.shape[:3] + (3,))
+            unit_frenet(base, boxes, frenet)
+            user_boxes, speeds, imposed = conditioned_forecast(
+                users, frenet, self.box_geo, xs[:, :, self.model.nq], horizon=cfg.horizon,
+                dt=cfg.dt,
+            )  # fmt: skip
+            extra_timings["conditioned traffic"] = _time.perf_counter() - tic
+            if cfg.time_gap > 0.0:
+                for c in range(n):
+                    user_boxes[c] = self._lag_gap(user_boxes[c], speeds[c], boxes[0, :1])
+        elif cfg.time_gap > 0.0 and users.speed is not None and users.n_boxes:
+            user_boxes = self._lag_gap(users.boxes, users.speed, boxes[0, :1])
         margins = check(
             units_out=units,
             axles_out=axles,
@@ -363,6 +386,8 @@ class TrafficSituationPredictor:
             max_steer=cfg.max_steer,
             max_steer_rate=cfg.max_steer_rate,
             friction=cfg.friction,
+            imposed_braking=imposed,
+            comfortable_deceleration=cfg.comfortable_deceleration,
         )
         tuc = _time.perf_counter()
         nq = self.model.nq
@@ -403,5 +428,10 @@ class TrafficSituationPredictor:
             choice=choice,
             next_states=next_states,
             infeasible=infeasible,
-            timings={"candidates": t_cand, "constraints": tuc - tac, "choice": toc - tuc},
+            timings={
+                "candidates": t_cand,
+                "constraints": tuc - tac - sum(extra_timings.values()),
+                "choice": toc - tuc,
+                **extra_timings,
+            },
         )

@@ -8,18 +8,24 @@ and the road users ahead as the driver's lead objects per lane.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 from numpy.typing import NDArray
 
 from roadtrain.driver import LeadObject, RoadSamples
 from roadtrain.driver.kernel import MAX_LEADS
+from roadtrain.errors import RoadtrainValidationError
 from roadtrain.traffic import TrafficSnapshot
 from roadtrain.traffic.lane_table import LaneTable
-from roadtrain.traffic.prediction import ConstantAccelerationPredictor, Predictor
+from roadtrain.traffic.prediction import (
+    ConditionedIDMPredictor,
+    ConstantAccelerationPredictor,
+    Predictor,
+    SubjectPath,
+)
 
-__all__ = ["UserForecast", "forecast_users"]
+__all__ = ["UserForecast", "forecast_users", "conditioned_forecast"]
 
 FloatArray = NDArray[np.float64]
 
@@ -35,6 +41,10 @@ class UserForecast:
     owner: NDArray[np.int64]
     leads: tuple[LeadObject, ...]
     speed: FloatArray | None = None  # (T, N) speed of each box's road user [m/s]
+    #: what the forecast was made from (for per-candidate predictions, ``TrafficModel``)
+    snapshot: TrafficSnapshot | None = None
+    table: LaneTable | None = None
+    time_gap: float = field(default=0.0, metadata={"unit": "s"})
 
     @property
     def n_boxes(self) -> int:
@@ -89,7 +99,7 @@ def forecast_users(
         for i in ahead
     )
     times = np.asarray(traffic.times[:n_t], dtype=np.float64)
-    return UserForecast(times, boxes, owner, leads, speed)
+    return UserForecast(times, boxes, owner, leads, speed, snap, table, float(time_gap))
 
 
 def stretch(boxes: FloatArray, speed: FloatArray, time_gap: FloatArray) -> FloatArray:
@@ -100,3 +110,78 @@ def stretch(boxes: FloatArray, speed: FloatArray, time_gap: FloatArray) -> Float
     out[..., 1] += 0.5 * extra * np.sin(out[..., 2])
     out[..., 3] += extra
     return out
+
+
+def conditioned_forecast(
+    users: UserForecast,
+    frenet: FloatArray,
+    box_geo: FloatArray,
+    speed: FloatArray,
+    *,
+    horizon: float,
+    dt: float,
+) -> tuple[FloatArray, FloatArray, FloatArray]:
+    """The road users predicted against each candidate by the IDM conditioned on it.
+
+    Parameters
+    ----------
+    users
+        The cycle's forecast (its ``snapshot``, ``table`` and ``time_gap`` are used).
+    frenet
+        Each candidate unit box centre's station, left offset and heading relative to the
+        road, ``(C, T, U, 3)`` [m, m, rad] (:func:`~roadtrain.tsp.kernels.unit_frenet`).
+    box_geo
+        Per unit ``[centre ahead of the CoG, length, width]`` [m], ``(U, 3)``.
+    speed
+        The subject's speed along the road per candidate and step, ``(C, T)`` [m/s].
+
+    Returns
+    -------
+    boxes
+        User boxes per candidate ``(C, T, N, 5)``, stretched by ``users.time_gap`` as
+        :func:`forecast_users` does.
+    speeds
+        Speed of each box's road user ``(C, T, N)`` [m/s].
+    imposed
+        Hardest braking the candidate imposes on any road user at each step ``(C, T)``
+        [m/s^2]: its deceleration where it brakes harder than in the IDM rollout without the
+        subject (0 where none does), from the speed differences of the rollout's steps.
+    """
+    snap, table = users.snapshot, users.table
+    if snap is None or table is None:
+        raise RoadtrainValidationError(
+            "users.snapshot", None, "the conditioned IDM needs the forecast's snapshot and table"
+        )
+    n_c, n_t, n_u = frenet.shape[:3]
+    model = ConditionedIDMPredictor()
+    subjects = [
+        SubjectPath.from_frenet(
+            table,
+            s=frenet[c, :, :, 0],
+            d=frenet[c, :, :, 1],
+            relative_heading=frenet[c, :, :, 2],
+            length=box_geo[:, 1],
+            width=box_geo[:, 2],
+            speed=np.repeat(np.maximum(speed[c], 0.0)[:, None], n_u, axis=1),
+        )
+        for c in range(n_c)
+    ]
+    per = model.predict_candidates(snap, table, horizon=horizon, dt=dt, subjects=subjects)
+    free = model.predict(snap, table, horizon=horizon, dt=dt)
+    a_free = np.diff(free.paths.speed, axis=1) / dt
+    m = users.n_boxes
+    boxes = np.empty((n_c, n_t, m, 5))
+    speeds = np.empty((n_c, n_t, m))
+    imposed = np.zeros((n_c, n_t))
+    for c, traffic in enumerate(per):
+        sp = np.ascontiguousarray(np.maximum(traffic.paths.speed[traffic.owner, :n_t], 0.0).T)
+        b = np.array(traffic.boxes[:n_t], dtype=float)
+        if users.time_gap > 0.0:
+            b = stretch(b, sp, users.time_gap * np.ones(m))
+        boxes[c], speeds[c] = b, sp
+        a = np.diff(traffic.paths.speed, axis=1) / dt
+        worse = np.where(a < a_free - 1e-9, np.maximum(-a, 0.0), 0.0).max(axis=0)
+        k = min(worse.size, n_t - 1)
+        imposed[c, 1 : k + 1] = worse[:k]
+        imposed[c, 0] = worse[0] if worse.size else 0.0
+    return boxes, speeds, imposed
