@@ -4,8 +4,9 @@ The traffic situation management layer sends, per control cycle, the chosen cand
 road-wheel angle and acceleration request down to vehicle motion management (thesis 5.1).
 :func:`allocate` is that layer's public allocation: the total longitudinal force
 ``F = m a + F_roll + c_d v |v| + m g sin(grade)`` (the driver model's own feed-forward,
-:mod:`roadtrain.driver.kernel`) shared over the axles by static load, drive force to the
-driven axles only; below 0.3 m/s the brakes hold the grade force (the driver kernel's
+:mod:`roadtrain.driver.kernel`) shared over the axles by the public allocation
+(:func:`~roadtrain.sim.controllers.allocate_force`: drive force to the driven axles, braking
+by the brake weights); below 0.3 m/s the brakes hold the grade force (the driver kernel's
 standstill rule). :func:`acceleration_request` inverts it on a candidate's inputs, so that
 allocating the request gives back the candidate's axle forces.
 """
@@ -16,17 +17,17 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from roadtrain.driver import kernel as K
-from roadtrain.sim.controllers import no_update, tabulated_output, tabulated_params
+from roadtrain.models.system import System
+from roadtrain.sim.controllers import (
+    allocate_force,
+    no_update,
+    tabulated_output,
+    tabulated_params,
+)
 
 __all__ = ["allocate", "acceleration_request", "Actuation"]
 
 FloatArray = NDArray[np.float64]
-
-
-def _split(row: FloatArray) -> tuple[FloatArray, FloatArray]:
-    n = int(row[K.P_NAX])
-    w = int(row[K.P_WEIGHTS])
-    return row[w : w + n], row[w + n : w + 2 * n]
 
 
 def allocate(
@@ -36,9 +37,14 @@ def allocate(
     grade: ArrayLike,
     speed: ArrayLike,
     n_inputs: int,
+    *,
+    system: System,
 ) -> FloatArray:
     """Model inputs ``(n, n_inputs)`` for road-wheel angles [rad] and acceleration requests
-    [m/s^2] at speeds [m/s] on grades [rad] (``row``: a packed driver row of the combination)."""
+    [m/s^2] at speeds [m/s] on grades [rad] (``row``: a packed driver row of the combination,
+    for the feed-forward and the input indices; the force goes to the axles through the public
+    allocation :func:`~roadtrain.sim.controllers.allocate_force` of ``system``, the one the
+    driver kernel uses)."""
     steer, acceleration, grade, speed = np.broadcast_arrays(
         *(np.atleast_1d(np.asarray(a, dtype=float)) for a in (steer, acceleration, grade, speed))
     )
@@ -48,12 +54,10 @@ def allocate(
     rest = force - hold
     fade = np.clip(speed / K._LOW_SPEED, -1.0, 1.0)
     force = np.where(rest < 0.0, hold + fade * rest, force)
-    drive, brake = _split(row)
     out = np.zeros((steer.size, n_inputs))
     out[:, int(row[K.P_STEER])] = steer
     first = int(row[K.P_FX0])
-    weights = np.where(force[:, None] < 0.0, brake[None, :], drive[None, :])
-    out[:, first : first + drive.size] = force[:, None] * weights
+    out[:, first : first + int(row[K.P_NAX])] = allocate_force(system, force)
     out[:, int(row[K.P_GRADE_IN])] = grade
     return out
 

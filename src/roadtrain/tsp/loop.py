@@ -201,7 +201,10 @@ class DriveLoop:
         self.driver_state = predictor.initial_driver_state(lane_id, x1)
         self._row = lane_driver._params
         self._pending = np.zeros((self._delay, self.plant_model.n_inputs))
-        self._pending[:, :] = allocate(self._row, 0.0, 0.0, 0.0, speed, self.plant_model.n_inputs)
+        self._pending[:, :] = allocate(
+            self._row, 0.0, 0.0, 0.0, speed, self.plant_model.n_inputs,
+            system=self.predictor.system,
+        )  # fmt: skip
         self._names1 = list(model.state_names)
 
     # --- state mapping ------------------------------------------------------------------------
@@ -307,7 +310,7 @@ class DriveLoop:
             acc = acceleration_request(self._row, us, v_pred)
             steer = us[:, int(self._row[K.P_STEER])]
             grade = us[:, int(self._row[K.P_GRADE_IN])]
-            request = allocate(self._row, steer, acc, grade, v_pred, n_in)
+            request = allocate(self._row, steer, acc, grade, v_pred, n_in, system=pred.system)
             queue = np.vstack([self._pending, request]) if self._delay else request
             play, self._pending = queue[:k1], queue[k1:]
             t_grid = now + cfg.dt * np.arange(k1 + 1, dtype=np.float64)
