@@ -8,10 +8,12 @@ the share of each stage, and cycles per second for 64 independent situations in 
 
 Run::
 
-    PYTHONPATH=src python benchmarks/bench_tsp.py [--repeats 50]
+    PYTHONPATH=src python benchmarks/bench_tsp.py [--repeats 50] [--peer-python PYTHON]
 
-The peer (CommonRoad reactive planner, ``commonroad_rp``; not a roadtrain dependency) is timed
-beside it when installed.
+The serial (default) and threaded candidate runs and the conditioned-IDM traffic model are
+timed interleaved in one process. The peer (CommonRoad reactive planner, ``commonroad_rp``, the
+``bench`` extra) is timed beside it when importable, or through ``--peer-python`` in an
+environment of its own (``bench_tsp_peer.py``).
 """
 
 from __future__ import annotations
@@ -25,7 +27,13 @@ from roadtrain.driver import RoadSamples, TwoPointDriver, straight_road
 from roadtrain.models import OneTrackModel
 from roadtrain.parameter_sets import load_combination
 from roadtrain.traffic import EmulatedTraffic, random_population
-from roadtrain.tsp import Situation, TrafficSituationPredictor, TSPConfig, forecast_users
+from roadtrain.tsp import (
+    Situation,
+    TrafficModel,
+    TrafficSituationPredictor,
+    TSPConfig,
+    forecast_users,
+)
 
 
 def situation(seed: int, model, samples, road, predictor):  # type: ignore[no-untyped-def]
@@ -71,22 +79,17 @@ def ebrake_vs_maintain(model, samples, *, repeats: int) -> None:  # type: ignore
     )
 
 
-def main() -> None:
-    ap = argparse.ArgumentParser()
-    ap.add_argument("--repeats", type=int, default=50)
-    ap.add_argument("--batch", type=int, default=64)
-    args = ap.parse_args()
-    model = OneTrackModel(load_combination("a_double_6x4"))
-    road = straight_road(3, length=3000.0)
-    samples = RoadSamples.from_road(road)
-    predictor = TrafficSituationPredictor(model, samples, config=TSPConfig())
-    x, state, users, snap, traffic = situation(1, model, samples, road, predictor)
-    predictor.predict(x, state, users)  # compile
-    cycle, stages = (
-        [],
-        {"candidates": [], "traffic prediction": [], "constraints": [], "choice": []},
-    )
-    for _ in range(args.repeats):
+def _cycle(predictor, x, state, snap, traffic, samples, repeats):  # type: ignore[no-untyped-def]
+    """Times of whole cycles (traffic prediction + predict) and of each stage [s]."""
+    cycle: list[float] = []
+    stages: dict[str, list[float]] = {
+        "candidates": [],
+        "traffic prediction": [],
+        "constraints": [],
+        "choice": [],
+    }
+    result = None
+    for _ in range(repeats):
         t0 = time.perf_counter()
         users = forecast_users(
             snap, traffic.table, samples, horizon=10.0, dt=0.05, subject_front=503.0, time_gap=0.5
@@ -97,41 +100,119 @@ def main() -> None:
         cycle.append(t2 - t0)
         stages["traffic prediction"].append(t1 - t0)
         for k, v in result.timings.items():
-            stages[k].append(v)
-    c = np.array(cycle) * 1e3
+            stages.setdefault(k, []).append(v)
+    return np.array(cycle), stages, result, users
+
+
+def _print_cycle(title, cycle, stages):  # type: ignore[no-untyped-def]
+    c = cycle * 1e3
+    print(f"{title}: median {np.median(c):.2f} ms   p99 {np.percentile(c, 99):.2f} ms   "
+          f"min {np.min(c):.2f} ms   (target median <= 4 ms)")  # fmt: skip
+    total = sum(np.median(v) for v in stages.values())
+    for k, v in stages.items():
+        print(f"  {k:20s} {np.median(v) * 1e3:7.2f} ms  {100 * np.median(v) / total:5.1f} %")
+
+
+def peer(python: str, repeats: int) -> dict[str, float] | None:
+    """Medians [ms] of the reactive planner's ``plan()`` from ``bench_tsp_peer.py`` run by the
+    interpreter ``python`` (an environment with ``commonroad-reactive-planner``)."""
+    import json
+    import pathlib
+    import subprocess
+
+    script = pathlib.Path(__file__).with_name("bench_tsp_peer.py")
+    done = subprocess.run(
+        [python, str(script), "--json", "--repeats", str(repeats)],
+        capture_output=True, text=True, check=False,
+    )  # fmt: skip
+    for line in reversed(done.stdout.splitlines()):
+        if line.startswith("{"):
+            return dict(json.loads(line))
+    print(f"peer: {python} {script.name} failed: {done.stderr.strip().splitlines()[-1:]}")
+    return None
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--repeats", type=int, default=50)
+    ap.add_argument("--batch", type=int, default=64)
+    ap.add_argument(
+        "--peer-python",
+        default=None,
+        help="interpreter of an environment with commonroad-reactive-planner (the bench extra)",
+    )
+    args = ap.parse_args()
+    model = OneTrackModel(load_combination("a_double_6x4"))
+    road = straight_road(3, length=3000.0)
+    samples = RoadSamples.from_road(road)
+    predictor = TrafficSituationPredictor(model, samples, config=TSPConfig())
+    conditioned = TrafficSituationPredictor(
+        model, samples, config=TSPConfig(traffic=TrafficModel.CONDITIONED_IDM)
+    )
+    threaded = TrafficSituationPredictor(model, samples, config=TSPConfig(parallel=True))
+    x, state, users, snap, traffic = situation(1, model, samples, road, predictor)
+    for p in (predictor, conditioned, threaded):
+        p.predict(x, state, users)  # compile
+    # interleaved: serial, threaded and conditioned cycles alternate in blocks of 5
+    runs = {"serial": predictor, "threaded": threaded, "conditioned IDM": conditioned}
+    got: dict[str, tuple[list, dict]] = {k: ([], {}) for k in runs}
+    result = None
+    for _ in range(max(1, args.repeats // 5)):
+        for name, p in runs.items():
+            cyc, st, res, _ = _cycle(p, x, state, snap, traffic, samples, 5)
+            got[name][0].extend(cyc)
+            for k, v in st.items():
+                got[name][1].setdefault(k, []).extend(v)
+            if name == "serial":
+                result = res
+    assert result is not None
     n_cand = len(result.candidates)
     print(
         f"one cycle: {n_cand} candidates x {result.states.shape[1]} steps, "
         f"{users.n_boxes} user boxes ({snap.size} road users), {result.boxes.shape[2]} units"
     )
-    print(f"  median {np.median(c):.2f} ms   p99 {np.percentile(c, 99):.2f} ms   (target <= 4 ms)")
-    total = sum(np.median(v) for v in stages.values())
-    for k, v in stages.items():
-        print(f"  {k:20s} {np.median(v) * 1e3:7.2f} ms  {100 * np.median(v) / total:5.1f} %")
+    for name in runs:
+        _print_cycle(f"one cycle ({name})", np.array(got[name][0]), got[name][1])
+    med_serial = float(np.median(got["serial"][0]))
     sits = []
     for seed in range(args.batch):
         xs, st, us, _, _ = situation(100 + seed, model, samples, road, predictor)
         sits.append(Situation(xs, st, us))
-    predictor.predict_many(sits[:2])
-    times = []
-    for _ in range(max(3, args.repeats // 10)):
-        t0 = time.perf_counter()
-        predictor.predict_many(sits)
-        times.append(time.perf_counter() - t0)
-    med = float(np.median(times))
-    print(
-        f"{args.batch} situations in one batch: {med * 1e3:.1f} ms, "
-        f"{args.batch / med:.0f} cycles/s ({args.batch * n_cand} candidates)"
-    )
-    ebrake_vs_maintain(model, samples, repeats=max(5, args.repeats // 5))
-    try:
-        import commonroad_rp  # noqa: F401
-    except ImportError:
-        print("peer: commonroad_rp (CommonRoad reactive planner) not installed; issue 14 quotes")
+    for name, p in (("serial", predictor), ("threaded", threaded)):
+        p.predict_many(sits[:2])
+        times = []
+        for _ in range(max(3, args.repeats // 10)):
+            t0 = time.perf_counter()
+            p.predict_many(sits)
+            times.append(time.perf_counter() - t0)
+        med = float(np.median(times))
         print(
-            "  195 ms for its default 6 s horizon and ~500 ms for 10 s (3-lane highway, 20 cars, "
-            f"one car box): ratio at 10 s = {500.0 / np.median(c):.0f}x"
+            f"{args.batch} situations in one batch ({name}): {med * 1e3:.1f} ms, "
+            f"{args.batch / med:.0f} cycles/s ({args.batch * n_cand} candidates)"
         )
+    ebrake_vs_maintain(model, samples, repeats=max(5, args.repeats // 5))
+    figures = None
+    if args.peer_python:
+        figures = peer(args.peer_python, max(3, args.repeats // 10))
+    if figures is None:
+        try:
+            import commonroad_rp  # noqa: F401
+        except ImportError:
+            print("peer: commonroad_rp not importable here; run with --peer-python (see "
+                  "bench_tsp_peer.py); issue 14 quotes 195 ms (6 s), ~500 ms (10 s)")  # fmt: skip
+            return
+        import bench_tsp_peer
+
+        figures = {}
+        for h in (6.0, 10.0):
+            figures[f"{h:g} s, one process"] = 1e3 * float(
+                np.median(bench_tsp_peer.plan_times(h, max(3, args.repeats // 10))[0])
+            )
+    for key, value in figures.items():
+        if key.startswith("samples"):
+            continue
+        print(f"peer: reactive planner plan() {key}: {value:.1f} ms = "
+              f"{value / (med_serial * 1e3):.0f}x one TSP cycle (every unit, 10 s)")  # fmt: skip
 
 
 if __name__ == "__main__":
