@@ -75,7 +75,7 @@ def ebrake_vs_maintain(model, samples, *, repeats: int) -> None:  # type: ignore
     ratio = out["EMERGENCY_BRAKE"] / out["MAINTAIN_LANE"]
     print(
         f"6 candidates, 10 s: maintain {out['MAINTAIN_LANE'] * 1e3:.1f} ms, emergency brake "
-        f"{out['EMERGENCY_BRAKE'] * 1e3:.1f} ms (x{ratio:.2f}: sub-steps near standstill)"
+        f"{out['EMERGENCY_BRAKE'] * 1e3:.1f} ms (x{ratio:.2f}; standstill lock)"
     )
 
 
