@@ -16,9 +16,10 @@ Longitudinal law: ``a_des = min(curve-speed control, time-headway following, tau
 (digest 1.2), then ``|da/dt| <= jerk``; the force is ``m a + resistances`` fed forward,
 shared over the axles by static load.
 
-Layouts of ``params`` (index constants ``P_*``; the road block holds ``5 + 2 n_lanes`` columns
+Layouts of ``params`` (index constants ``P_*``; the road block holds ``6 + 2 n_lanes`` columns
 of ``n`` samples: x, y, heading, curvature, grade [rad], lane-centre offsets (lanes right to
-left), lane widths) and of ``state`` (``S_*``) are below.
+left), lane widths, and the index of the next sample with nonzero curvature, which lets the
+curvature scans skip straight road exactly) and of ``state`` (``S_*``) are below.
 """
 
 from __future__ import annotations
@@ -28,7 +29,7 @@ import math
 from roadtrain.jit import njit
 from roadtrain.sim.controllers import add_allocated_force
 
-__all__ = ["driver_output", "driver_update", "HEADER", "STATE_SIZE", "MAX_LEADS"]
+__all__ = ["driver_output", "driver_update", "driver_hold", "HEADER", "STATE_SIZE", "MAX_LEADS"]
 
 # --- params header ---------------------------------------------------------------------------
 P_N, P_NL, P_DS, P_S0, P_ROAD = 0, 1, 2, 3, 4
@@ -90,6 +91,7 @@ S_MODE, S_PENDING, S_NEXT, S_TLAST, S_INIT, S_IDX, S_ORIGIN, S_TARGET = range(8)
 S_DELTA0, S_SSW, S_LSH, S_WCMD, S_WHEEL, S_THN, S_THF, S_ACC = range(8, 16)
 S_TAU, S_GRADE, S_S, S_D, S_GAP, S_VT, S_HEAD, S_COUNT = range(16, 24)
 S_THN_NOW, S_THF_NOW, S_FAR_S, S_LEAD_V, S_V, S_INFEASIBLE, S_LEAD_ID = range(24, 31)
+S_HOLD = 31  # 1: stopped and braking, the brakes lock the combination (driver_hold)
 S_BUF = 32
 NBUF = 128
 STATE_SIZE = S_BUF + 3 * NBUF
@@ -98,6 +100,9 @@ STATE_SIZE = S_BUF + 3 * NBUF
 M_MAINTAIN, M_LC_LEFT, M_LC_RIGHT, M_ABORT_LEFT, M_ABORT_RIGHT, M_EMERGENCY = range(6)
 
 _LOW_SPEED = 0.3  # [m/s] brake force fades out below this so a stopped truck stays put
+#: [m/s, rad/s] below this on every rate, a braking combination is at rest and its brakes lock
+#: it (static friction; :func:`driver_hold`)
+V_HOLD = 0.01
 _STEER_SPEED = 2.0  # [m/s] the integral term rests below this (ACT-R: no steering < 10 m/s)
 
 
@@ -105,6 +110,26 @@ _STEER_SPEED = 2.0  # [m/s] the integral term rests below this (ACT-R: no steeri
 def _col(params, col, i):  # type: ignore[no-untyped-def]
     n = int(params[P_N])
     return params[int(params[P_ROAD]) + col * n + i]
+
+
+@njit
+def _next_curved(params, i):  # type: ignore[no-untyped-def]
+    """Index of the first sample ``>= i`` with nonzero curvature (``n``: none)."""
+    n = int(params[P_N])
+    if i >= n:
+        return n
+    return int(_col(params, C_LANES + 2 * int(params[P_NL]), max(i, 0)))
+
+
+@njit
+def _straight_between(params, s_lo, s_hi):  # type: ignore[no-untyped-def]
+    """Whether every sample the curvature interpolation reads on ``[s_lo, s_hi]`` is zero."""
+    n = int(params[P_N])
+    i_lo = int(math.floor((s_lo - params[P_S0]) / params[P_DS]))
+    i_hi = int(math.floor((s_hi - params[P_S0]) / params[P_DS])) + 1
+    i_lo = min(max(i_lo, 0), n - 1)
+    i_hi = min(max(i_hi, 0), n - 1)
+    return _next_curved(params, i_lo) > i_hi
 
 
 @njit
@@ -224,6 +249,8 @@ def _reference(params, state, s):  # type: ignore[no-untyped-def]
         return _lane_offset(params, state, s)
     # off-tracking builds up over the combination's length: curvature averaged behind s
     window = params[P_LENGTH]
+    if _straight_between(params, s - window, s):
+        return _lane_offset(params, state, s)  # the average below is exactly 0
     n_avg = max(int(window / params[P_DS]), 1)
     acc = 0.0
     for j in range(n_avg + 1):
@@ -368,13 +395,16 @@ def _acceleration_demand(params, state, t, s_front, v, lane_now):  # type: ignor
     i0 = int(state[S_IDX])
     lag = v / params[P_KV]  # distance the P-controller trails its target by
     steps = int(preview / ds) + 1
-    for j in range(steps):
-        i = i0 + j
+    # the samples i0 .. i0 + steps - 1 with nonzero curvature (straight ones are skipped)
+    i = _next_curved(params, i0) if i0 >= 0 else i0
+    while i < i0 + steps:
         if i >= n:
             break
         kappa = abs(_col(params, C_K, i))
+        here = i
+        i = _next_curved(params, i + 1) if i + 1 >= 0 else i + 1
         if kappa > 1e-6:
-            dist = params[P_S0] + i * ds - s_front - lag
+            dist = params[P_S0] + here * ds - s_front - lag
             vc2 = alat / kappa + 2.0 * adec * max(dist, 0.0)
             if vc2 < v_target * v_target:
                 v_target = math.sqrt(vc2)
@@ -493,6 +523,25 @@ def driver_update(t, x, params, state):  # type: ignore[no-untyped-def]
     state[S_ACC] += min(max(a_des - state[S_ACC], -step), step)
     state[S_GRADE] = _interp(params, C_GRADE, s_eye - params[P_EYE])
     state[S_TLAST] = t
+    # standstill lock: braking (the demand beyond the grade force is negative, see
+    # driver_output) with every rate below V_HOLD
+    braking = params[P_MASS] * state[S_ACC] + params[P_ROLL] + params[P_DRAG] * v * abs(v) < 0.0
+    still = braking
+    for j in range(nq, x.shape[0]):
+        if abs(x[j]) >= V_HOLD:
+            still = False
+    state[S_HOLD] = 1.0 if still else 0.0
+
+
+@njit
+def driver_hold(t, x, params, state):  # type: ignore[no-untyped-def]
+    """Whether the brakes hold the combination at rest this step (the kernel's standstill lock,
+    :func:`roadtrain.sim.kernel.kernel_for`): set by :func:`driver_update` when the driver
+    brakes and every rate of ``x`` is below :data:`V_HOLD`. A stopped truck with its brakes
+    applied is held by static friction (the one-track model has none: its braked wheels only
+    fade the brake force out, ``_LOW_SPEED``), and a held step costs no integration, where
+    the explicit scheme would sub-step ~19 times (tyre lag at ``v_eps``)."""
+    return state[S_HOLD] > 0.5
 
 
 @njit

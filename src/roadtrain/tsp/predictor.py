@@ -19,7 +19,13 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from roadtrain.driver import DriverParameters, RoadSamples, TwoPointDriver, lvc_driver
+from roadtrain.driver import (
+    DriverParameters,
+    LeadObject,
+    RoadSamples,
+    TwoPointDriver,
+    lvc_driver,
+)
 from roadtrain.driver import kernel as K
 from roadtrain.driver.controller import run_rows
 from roadtrain.errors import RoadtrainValidationError
@@ -27,10 +33,10 @@ from roadtrain.geometry import nearest_users
 from roadtrain.models.rollover import static_rollover_threshold
 from roadtrain.tsp.arbiter import Choice, choose
 from roadtrain.tsp.candidates import Candidate, Manoeuvre, candidate_rows, rebase_state
-from roadtrain.tsp.config import TSPConfig, lateral_limit
+from roadtrain.tsp.config import TrafficModel, TSPConfig, lateral_limit
 from roadtrain.tsp.constraints import CONSTRAINTS, Margins, check
-from roadtrain.tsp.kernels import road_margins
-from roadtrain.tsp.traffic_forecast import UserForecast, stretch
+from roadtrain.tsp.kernels import road_margins, unit_frenet
+from roadtrain.tsp.traffic_forecast import UserForecast, conditioned_forecast, stretch
 
 __all__ = ["TrafficSituationPredictor", "CycleResult", "Situation", "vehicle_geometry"]
 
@@ -143,6 +149,7 @@ class TrafficSituationPredictor:
                 "model", model.name, "candidates need the one-track model"
             )
         self.model = model
+        self.system = model.system  # one System: its compiled forms are built once
         self.samples = road
         self.parameters = parameters or lvc_driver()
         self.config = config or TSPConfig()
@@ -152,9 +159,41 @@ class TrafficSituationPredictor:
         self.lateral_limit = float(lim)
         self.box_geo, self.axle_geo = vehicle_geometry(model.combination)
         self.driver = TwoPointDriver(model, road, self.parameters, lane_id=road.lane_ids[0])
+        # the vehicle and driver block of every cycle's row (header without leads, weights)
+        fixed = self.driver.params()[: int(self.driver._params[K.P_ROAD])]
+        fixed[K.P_LEAD : K.P_LEAD + 1] = 0.0
+        fixed[K.P_LEADS : K.HEADER] = 0.0
+        self._fixed = fixed
         self._eye = float(self.driver._params[K.P_EYE])
         self._front = float(self.driver._params[K.P_FRONT])
         self._length = float(self.driver._params[K.P_LENGTH])
+
+    def driver_row(
+        self, window: RoadSamples, lane_id: int, leads: Sequence[LeadObject]
+    ) -> FloatArray:
+        """The packed driver row of a cycle: this predictor's vehicle and driver block with
+        the road ``window``, start lane ``lane_id`` and ``leads`` filled in, equal to
+        ``TwoPointDriver(model, window, parameters, lane_id=lane_id, leads=leads).params()``
+        without building a driver (and its vehicle block) every cycle."""
+        if len(leads) > K.MAX_LEADS:
+            raise RoadtrainValidationError(
+                "leads", len(leads), f"at most {K.MAX_LEADS} lead objects"
+            )
+        fixed = self._fixed
+        head = fixed.copy()
+        head[K.P_N] = len(window.x)
+        head[K.P_NL] = len(window.lane_ids)
+        head[K.P_DS] = window.ds
+        head[K.P_S0] = window.s0
+        head[K.P_LANE0] = window.lane_index(lane_id)
+        head[K.P_LEAD] = len(leads)
+        for j, lead in enumerate(leads):
+            row = K.P_LEADS + K.LEAD_SIZE * j
+            head[row] = lead.position
+            head[row + 1] = lead.speed
+            head[row + 2] = lead.acceleration
+            head[row + 3] = -1 if lead.lane_id == 0 else window.lane_index(lead.lane_id)
+        return np.concatenate([head, window.pack()])
 
     def initial_driver_state(self, lane_id: int, x: FloatArray) -> FloatArray:
         """Driver state for a vehicle in ``lane_id`` at state ``x`` (clock at 0, full road)."""
@@ -210,30 +249,26 @@ class TrafficSituationPredictor:
             r += p[2].shape[0]
         states = np.concatenate([p[3] for p in prepared])
         x0s = np.concatenate([p[4] for p in prepared])
-        k1 = cfg.cycle_steps
-        first = run_rows(self.model, rows, x0s, states, duration=cfg.cycle, dt=cfg.dt)
+        # the driver state after the first control cycle, which the loop carries on: a short
+        # unrecorded run of the same rows (the kernel is deterministic, so it is the state the
+        # full run passes through at that time)
         next_all = states.copy()
-        rest = run_rows(
-            self.model,
-            rows,
-            first["xs"][:, -1],
-            states,
-            duration=cfg.horizon - cfg.cycle,
-            dt=cfg.dt,
-            t0=cfg.cycle,
-        )
-
-        def joined(key: str) -> FloatArray:
-            return np.concatenate([first[key][:, :k1], rest[key]], axis=1)
-
-        raw = {k: joined(k) for k in ("xs", "us", "units", "axles", "poses")}
-        ok_all = (first["status"] == 0) & (rest["status"] == 0)
+        run_rows(
+            self.system, rows, x0s, next_all, duration=cfg.cycle, dt=cfg.dt, record=False,
+            parallel=cfg.parallel,
+        )  # fmt: skip
+        # the whole horizon in one uninterrupted run, as an open-loop simulation would do it
+        raw = run_rows(
+            self.system, rows, x0s, states, duration=cfg.horizon, dt=cfg.dt,
+            parallel=cfg.parallel,
+        )  # fmt: skip
+        ok_all = raw["status"] == 0
         t_cand = (_time.perf_counter() - tic) / len(situations)
         out = []
         r = 0
         for sit, (cands, base, _, _, _, offset) in zip(situations, prepared, strict=True):
             n = len(cands)
-            part = {k: v[r : r + n] for k, v in raw.items()}
+            part = {k: raw[k][r : r + n] for k in ("xs", "us", "units", "axles", "poses")}
             out.append(
                 self._evaluate(
                     sit, cands, base, part, states[r : r + n], next_all[r : r + n],
@@ -243,6 +278,17 @@ class TrafficSituationPredictor:
             r += n
         return out
 
+    def _lag_gap(self, boxes: FloatArray, speed: FloatArray, now: FloatArray) -> FloatArray:
+        """The lag gap a careful driver leaves when cutting in: each road user's box
+        ``(T, M, 5)`` stretched forward by its speed ``(T, M)`` times the time gap, but not
+        beyond where it already is now (a follower that closed in by itself makes no candidate
+        infeasible); ``now`` holds the subject's unit boxes now ``(1, U, 5)``."""
+        cfg = self.config
+        now_gap = nearest_users(boxes[:1], now)[0][0]  # (M,)
+        room = np.maximum(now_gap - cfg.gap_margin, 0.0)
+        allowed = np.minimum(cfg.time_gap, room / np.maximum(speed[0], 0.1))
+        return stretch(boxes, speed, allowed)
+
     def _prepare(self, sit: Situation) -> tuple[Any, ...]:
         """Candidates, base row, rows, states, start states and window offset of a situation."""
         cfg = self.config
@@ -250,8 +296,7 @@ class TrafficSituationPredictor:
         speed = float(x[self.model.nq])
         win, offset = self.window(driver_state, speed)
         target = win.lane_ids[int(driver_state[K.S_TARGET])]
-        driver = TwoPointDriver(self.model, win, self.parameters, lane_id=target, leads=users.leads)
-        base = driver._params
+        base = self.driver_row(win, target, users.leads)
         state = rebase_state(driver_state, -now)
         state[K.S_IDX] = min(max(int(state[K.S_IDX]) - offset, 0), len(win.x) - 1)
         cands, rows, states = candidate_rows(
@@ -306,14 +351,26 @@ class TrafficSituationPredictor:
                 "users.boxes", users.boxes.shape, f"needs {n_t} steps (the prediction grid)"
             )
         user_boxes = users.boxes
-        if cfg.time_gap > 0.0 and users.speed is not None and users.n_boxes:
-            # the lag gap a careful driver leaves when cutting in: each road user's box is
-            # stretched forward by speed x time gap, but not beyond where it already is now (a
-            # follower that closed in by itself makes no candidate infeasible)
-            now_gap = nearest_users(users.boxes[:1], boxes[0, :1])[0][0]  # (M,)
-            room = np.maximum(now_gap - cfg.gap_margin, 0.0)
-            allowed = np.minimum(cfg.time_gap, room / np.maximum(users.speed[0], 0.1))
-            user_boxes = stretch(users.boxes, users.speed, allowed)
+        imposed = None
+        extra_timings: dict[str, float] = {}
+        if (
+            cfg.traffic is TrafficModel.CONDITIONED_IDM
+            and users.snapshot is not None
+            and users.n_boxes
+        ):
+            tic = _time.perf_counter()
+            frenet = np.empty(boxes.shape[:3] + (3,))
+            unit_frenet(base, boxes, frenet)
+            user_boxes, speeds, imposed = conditioned_forecast(
+                users, frenet, self.box_geo, xs[:, :, self.model.nq], horizon=cfg.horizon,
+                dt=cfg.dt,
+            )  # fmt: skip
+            extra_timings["conditioned traffic"] = _time.perf_counter() - tic
+            if cfg.time_gap > 0.0:
+                for c in range(n):
+                    user_boxes[c] = self._lag_gap(user_boxes[c], speeds[c], boxes[0, :1])
+        elif cfg.time_gap > 0.0 and users.speed is not None and users.n_boxes:
+            user_boxes = self._lag_gap(users.boxes, users.speed, boxes[0, :1])
         margins = check(
             units_out=units,
             axles_out=axles,
@@ -329,6 +386,8 @@ class TrafficSituationPredictor:
             max_steer=cfg.max_steer,
             max_steer_rate=cfg.max_steer_rate,
             friction=cfg.friction,
+            imposed_braking=imposed,
+            comfortable_deceleration=cfg.comfortable_deceleration,
         )
         tuc = _time.perf_counter()
         nq = self.model.nq
@@ -369,5 +428,10 @@ class TrafficSituationPredictor:
             choice=choice,
             next_states=next_states,
             infeasible=infeasible,
-            timings={"candidates": t_cand, "constraints": tuc - tac, "choice": toc - tuc},
+            timings={
+                "candidates": t_cand,
+                "constraints": tuc - tac - sum(extra_timings.values()),
+                "choice": toc - tuc,
+                **extra_timings,
+            },
         )
