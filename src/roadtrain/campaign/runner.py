@@ -16,6 +16,11 @@ Executors (:class:`Executor`):
     In this process, one run after the other (debugging, benchmarks of the overhead).
 ``DASK``
     ``dask.distributed.Client(scheduler)``: any Dask cluster (a ``LocalCluster`` in the tests).
+
+A *batched* run kind (:func:`roadtrain.campaign.runs.batched`, e.g. ``pbs-sensitivity``) is
+handed its runs in chunks of ``batch_size`` (default: the runs split evenly over the workers, at
+most :data:`MAX_BATCH`), each chunk one task; its rows are recorded when the chunk comes back,
+so an interruption loses at most the chunks in flight and still records no run twice.
 """
 
 from __future__ import annotations
@@ -33,13 +38,16 @@ from typing import Any
 
 import pandas as pd
 
-from roadtrain.campaign.runs import execute
+from roadtrain.campaign.runs import batched, execute, execute_batch
 from roadtrain.campaign.spec import CampaignSpec, Case
 from roadtrain.campaign.store import ResultStore, frame
 from roadtrain.errors import RoadtrainValidationError
 from roadtrain.files import atomic_write, write_text_atomic
 
-__all__ = ["CampaignResult", "Executor", "Progress", "run_campaign"]
+__all__ = ["MAX_BATCH", "CampaignResult", "Executor", "Progress", "run_campaign"]
+
+#: Largest chunk of a batched run kind handed to one task by default.
+MAX_BATCH = 32
 
 
 class Executor(enum.Enum):
@@ -100,19 +108,37 @@ class CampaignResult:
         return iframe(campaign_section(self).html())
 
 
-def _iter_local(kind: str, cases: list[Case], workers: int) -> Iterator[dict[str, Any]]:
+Task = tuple[int, str, dict[str, Any]]
+
+
+def _tasks(kind: str, cases: list[Case], size: int) -> list[list[Task]]:
+    """Cases as tasks: one run each, or chunks of ``size`` runs for a batched kind."""
+    runs = [(c.index, c.run_id, c.params) for c in cases]
+    if not batched(kind):
+        return [[r] for r in runs]
+    return [runs[k : k + size] for k in range(0, len(runs), size)]
+
+
+def _run_task(kind: str, task: list[Task]) -> list[dict[str, Any]]:
+    if len(task) == 1 and not batched(kind):
+        index, run_id, params = task[0]
+        return [execute(kind, index, run_id, params)]
+    return execute_batch(kind, task)
+
+
+def _iter_local(kind: str, tasks: list[list[Task]], workers: int) -> Iterator[dict[str, Any]]:
     with ProcessPoolExecutor(max_workers=workers, mp_context=get_context("spawn")) as pool:
-        futures = [pool.submit(execute, kind, c.index, c.run_id, c.params) for c in cases]
+        futures = [pool.submit(_run_task, kind, t) for t in tasks]
         for future in as_completed(futures):
-            yield future.result()
+            yield from future.result()
 
 
-def _iter_serial(kind: str, cases: list[Case]) -> Iterator[dict[str, Any]]:
-    for c in cases:
-        yield execute(kind, c.index, c.run_id, c.params)
+def _iter_serial(kind: str, tasks: list[list[Task]]) -> Iterator[dict[str, Any]]:
+    for t in tasks:
+        yield from _run_task(kind, t)
 
 
-def _iter_dask(kind: str, cases: list[Case], scheduler: str) -> Iterator[dict[str, Any]]:
+def _iter_dask(kind: str, tasks: list[list[Task]], scheduler: str) -> Iterator[dict[str, Any]]:
     try:
         from distributed import Client
         from distributed import as_completed as dask_completed
@@ -122,13 +148,10 @@ def _iter_dask(kind: str, cases: list[Case], scheduler: str) -> Iterator[dict[st
         ) from None
     with Client(scheduler) as client:
         futures = [
-            client.submit(
-                execute, kind, c.index, c.run_id, c.params, key=f"run-{c.run_id}", pure=False
-            )
-            for c in cases
+            client.submit(_run_task, kind, t, key=f"run-{t[0][1]}", pure=False) for t in tasks
         ]
         for future in dask_completed(futures):
-            yield future.result()
+            yield from future.result()
 
 
 def run_campaign(
@@ -140,6 +163,7 @@ def run_campaign(
     scheduler: str | None = None,
     retry_failed: bool = False,
     progress: Callable[[Progress], None] | None = None,
+    batch_size: int | None = None,
 ) -> CampaignResult:
     """Run (or resume) the campaign ``spec`` into folder ``out``.
 
@@ -159,6 +183,9 @@ def run_campaign(
         Run again the runs recorded as failed (default: keep their error rows).
     progress
         Called after each recorded run.
+    batch_size
+        Runs per task of a batched run kind (default: the runs split evenly over the workers,
+        at most :data:`MAX_BATCH`); ignored for other kinds.
 
     Returns
     -------
@@ -171,6 +198,8 @@ def run_campaign(
         raise RoadtrainValidationError("scheduler", scheduler, "the Dask executor needs an address")
     if workers is not None and workers < 1:
         raise RoadtrainValidationError("workers", workers, "must be >= 1")
+    if batch_size is not None and batch_size < 1:
+        raise RoadtrainValidationError("batch_size", batch_size, "must be >= 1")
     start = time.perf_counter()
     directory = Path(out)
     store = ResultStore(directory)
@@ -184,13 +213,16 @@ def run_campaign(
         recorded = {k: r for k, r in recorded.items() if r["status"] != "error"}
     todo = [c for c in cases if c.run_id not in recorded]
     resumed = len(cases) - len(todo)
+    n_workers = 1 if executor is Executor.SERIAL else workers or os.cpu_count() or 1
+    size = batch_size or max(1, min(MAX_BATCH, -(-len(todo) // n_workers)))
+    tasks = _tasks(spec.kind, todo, size)
     if executor is Executor.SERIAL or not todo:
-        rows = _iter_serial(spec.kind, todo)
+        rows = _iter_serial(spec.kind, tasks)
     elif executor is Executor.LOCAL:
-        rows = _iter_local(spec.kind, todo, workers or os.cpu_count() or 1)
+        rows = _iter_local(spec.kind, tasks, n_workers)
     else:
         assert scheduler is not None
-        rows = _iter_dask(spec.kind, todo, scheduler)
+        rows = _iter_dask(spec.kind, tasks, scheduler)
     failed = 0
     run_start = time.perf_counter()
     for k, row in enumerate(rows, start=1):

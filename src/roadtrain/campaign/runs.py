@@ -12,6 +12,15 @@ Built-in kinds (:class:`RunKind`):
     (comma-separated ids, default all). Metrics: ``<standard id>:value``, ``<id>:level``,
     ``<id>:status`` and ``network_level``.
 
+``pbs-sensitivity`` (one variant of :func:`roadtrain.pbs.sensitivity.build_variant`)
+    Parameters: ``combination`` (shipped name or YAML path), ``combination_digest`` (optional
+    SHA-256 of that file's text, checked), ``scheme``, ``standards`` (comma-separated ids) and
+    ``variant`` (``parameter:step[:coupling]``, e.g. ``payload:0.1``, ``coupling-position:-0.1:0``).
+    Metrics: ``variant`` (its label), ``parameter``, and per standard ``<id>:value``,
+    ``<id>:level``, ``<id>:status``, ``<id>:comparison`` and ``<id>:limits`` (comma-separated).
+    A *batched* kind: the runner hands it its runs in chunks and each chunk is assessed as one
+    batch (:func:`roadtrain.pbs.batch.assess_batch`).
+
 ``tsp-safety`` (one seed of :func:`roadtrain.tsp.campaign.safety_campaign`)
     Parameters: ``seed`` (int), ``duration`` [s] (10), ``n_vehicles`` (20). Metrics: the seed's
     :class:`~roadtrain.tsp.campaign.SeedOutcome` (``collided``, ``left_road``, ``min_gap`` [m],
@@ -34,7 +43,7 @@ import enum
 import importlib
 import time
 import traceback
-from collections.abc import Callable, Mapping
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import replace
 from typing import Any
 
@@ -43,7 +52,7 @@ import numpy as np
 from roadtrain.errors import RoadtrainValidationError
 from roadtrain.vehicle import Combination
 
-__all__ = ["RunKind", "execute", "resolve", "scale_payload"]
+__all__ = ["RunKind", "batched", "execute", "execute_batch", "resolve", "scale_payload"]
 
 Row = dict[str, Any]
 
@@ -53,6 +62,7 @@ class RunKind(enum.Enum):
 
     LANE_CHANGE = "lane-change"
     PBS = "pbs"
+    PBS_SENSITIVITY = "pbs-sensitivity"
     TSP_SAFETY = "tsp-safety"
 
 
@@ -140,6 +150,96 @@ def pbs_assessment(**params: Any) -> Row:
     return row
 
 
+_SENSITIVITY_PARAMS = {"combination", "combination_digest", "scheme", "standards", "variant"}
+
+
+def _sensitivity_variant(params: Mapping[str, Any]) -> tuple[Any, str, tuple[str, ...]]:
+    """The variant, scheme and standards of one ``pbs-sensitivity`` run."""
+    import hashlib
+    from pathlib import Path
+
+    from roadtrain.parameter_sets import load_combination
+    from roadtrain.pbs.sensitivity import DEFAULT_STANDARDS, build_variant
+
+    _check_known(params, _SENSITIVITY_PARAMS, RunKind.PBS_SENSITIVITY.value)
+    if "combination" not in params or "variant" not in params:
+        raise RoadtrainValidationError(
+            "variant",
+            params.get("variant"),
+            "pbs-sensitivity runs need a combination and a variant",
+        )
+    source = str(params["combination"])
+    digest = str(params.get("combination_digest", ""))
+    if digest:
+        text = Path(source).read_bytes() if Path(source).is_file() else b""
+        if hashlib.sha256(text).hexdigest() != digest:
+            raise RoadtrainValidationError(
+                "combination_digest", digest, f"does not match the file {source} (changed?)"
+            )
+    parts = str(params["variant"]).split(":")
+    if not 1 <= len(parts) <= 3:
+        raise RoadtrainValidationError(
+            "variant", params["variant"], "must read parameter[:step[:coupling]]"
+        )
+    try:
+        step = float(parts[1]) if len(parts) > 1 else 0.0
+        coupling = int(parts[2]) if len(parts) > 2 else -1
+    except ValueError:
+        raise RoadtrainValidationError(
+            "variant", params["variant"], "step must be a number and coupling an integer"
+        ) from None
+    variant = build_variant(load_combination(source), parts[0], step, coupling)
+    standards = params.get("standards")
+    ids = (
+        tuple(s.strip() for s in str(standards).split(",") if s.strip())
+        if standards
+        else DEFAULT_STANDARDS
+    )
+    return variant, str(params.get("scheme", "ntc")), ids
+
+
+def pbs_sensitivity_batch(cases: Sequence[Mapping[str, Any]]) -> list[Row | Exception]:
+    """Rows of many ``pbs-sensitivity`` runs, those of one scheme and standards as one batch
+    (an entry is the exception of a run whose variant could not be built)."""
+    from roadtrain.pbs.batch import assess_batch
+
+    out: list[Row | Exception] = [RoadtrainValidationError("variant", None, "not run")] * len(cases)
+    groups: dict[tuple[str, tuple[str, ...]], list[tuple[int, Any]]] = {}
+    for k, params in enumerate(cases):
+        try:
+            variant, scheme, ids = _sensitivity_variant(params)
+        except Exception as exc:  # recorded as this run's error
+            out[k] = exc
+            continue
+        groups.setdefault((scheme, ids), []).append((k, variant))
+    for (scheme, ids), members in groups.items():
+        reports = assess_batch(
+            [(v.combination, v.speed_offset) for _, v in members], scheme, standards=ids
+        )
+        for (k, variant), report in zip(members, reports, strict=True):
+            row: Row = {"variant": variant.label, "parameter": variant.parameter}
+            for r in report:
+                row[f"{r.standard}:value"] = float("nan") if r.value is None else float(r.value)
+                row[f"{r.standard}:level"] = -1 if r.level is None else int(r.level)
+                row[f"{r.standard}:status"] = r.status.value
+                row[f"{r.standard}:comparison"] = (
+                    "" if r.limit is None else r.limit.comparison.value
+                )
+                row[f"{r.standard}:limits"] = (
+                    "" if r.limit is None else ",".join(repr(float(x)) for x in r.limit.levels)
+                )
+            out[k] = row
+    return out
+
+
+def pbs_sensitivity(**params: Any) -> Row:
+    """One ``pbs-sensitivity`` run on its own (the batch of one)."""
+    row = pbs_sensitivity_batch([params])[0]
+    if isinstance(row, Exception):
+        raise row
+    return row
+
+
 def tsp_safety(**params: Any) -> Row:
     """One seeded random highway scenario driven by the traffic situation prediction."""
     from dataclasses import asdict
@@ -163,8 +263,22 @@ def tsp_safety(**params: Any) -> Row:
 _BUILT_IN: dict[RunKind, Callable[..., Row]] = {
     RunKind.LANE_CHANGE: lane_change,
     RunKind.PBS: pbs_assessment,
+    RunKind.PBS_SENSITIVITY: pbs_sensitivity,
     RunKind.TSP_SAFETY: tsp_safety,
 }
+
+#: Kinds whose runs the runner hands over in chunks: ``f(list of params) -> rows or errors``.
+_BATCHES: dict[RunKind, Callable[[Sequence[Mapping[str, Any]]], list[Row | Exception]]] = {
+    RunKind.PBS_SENSITIVITY: pbs_sensitivity_batch,
+}
+
+
+def batched(kind: str) -> bool:
+    """Whether the runs of ``kind`` are executed in chunks (:func:`execute_batch`)."""
+    try:
+        return RunKind(kind) in _BATCHES
+    except ValueError:
+        return False
 
 
 def resolve(kind: str) -> Callable[..., Row]:
@@ -222,3 +336,41 @@ def execute(kind: str, index: int, run_id: str, params: Mapping[str, Any]) -> Ro
         row["error"] = f"{type(exc).__name__}: {exc}{at}"
     row["elapsed"] = time.perf_counter() - start
     return row
+
+
+def _error_text(exc: BaseException) -> str:
+    where = traceback.extract_tb(exc.__traceback__)[-1] if exc.__traceback__ else None
+    at = f" (at {where.filename.rsplit('/', 1)[-1]}:{where.lineno})" if where else ""
+    return f"{type(exc).__name__}: {exc}{at}"
+
+
+def execute_batch(kind: str, cases: Sequence[tuple[int, str, Mapping[str, Any]]]) -> list[Row]:
+    """Rows of ``(index, run_id, params)`` runs of a batched kind, run as one batch; each row as
+    :func:`execute` makes it (``elapsed`` is the batch's wall time shared equally). A run whose
+    variant cannot be built gets its error row; if the batch itself fails, every run is retried
+    on its own, so one bad run does not take the others with it. Never raises for a failing run.
+    """
+    if not batched(kind):
+        return [execute(kind, i, rid, p) for i, rid, p in cases]
+    start = time.perf_counter()
+    try:
+        results = _BATCHES[RunKind(kind)]([p for _, _, p in cases])
+    except Exception:  # the batch failed as a whole: run each on its own to find the culprit
+        return [execute(kind, i, rid, p) for i, rid, p in cases]
+    share = (time.perf_counter() - start) / max(len(cases), 1)
+    rows = []
+    for (index, run_id, params), result in zip(cases, results, strict=True):
+        row: Row = {"run_id": run_id, "index": index, "status": "ok", "error": ""}
+        row.update({f"param:{k}": v for k, v in params.items()})
+        if isinstance(result, Exception):
+            row["status"] = "error"
+            row["error"] = _error_text(result)
+        else:
+            try:
+                row.update({str(k): _plain(f"metric {k}", v) for k, v in result.items()})
+            except Exception as exc:
+                row["status"] = "error"
+                row["error"] = _error_text(exc)
+        row["elapsed"] = share
+        rows.append(row)
+    return rows

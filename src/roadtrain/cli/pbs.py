@@ -43,11 +43,16 @@ def pbs_command(
         help="Parameter sensitivity test (NTC Rules clauses 11-15): payload, CoG height, tyre "
         "cornering stiffness, coupling positions, test speed; worst level per standard.",
     ),
+    workers: int | None = typer.Option(
+        None,
+        help="Processes of the sensitivity campaign (default: one per CPU; 1 runs in this "
+        "process).",
+    ),
     out: Path = typer.Option(Path("pbs_out"), help="Output folder (report.html, results.json)."),
 ) -> None:
     """Assess a combination against every PBS characteristic; print a table, write a report."""
     from roadtrain import pbs
-    from roadtrain.errors import RoadtrainError
+    from roadtrain.errors import RoadtrainError, RoadtrainValidationError
     from roadtrain.parameter_sets import load_combination
     from roadtrain.viz.pbs_report import write_report
 
@@ -59,7 +64,9 @@ def pbs_command(
     except RoadtrainError as exc:
         fail(exc)
     if sensitivity:
-        _sensitivity(vehicle, scheme.value, out)
+        if workers is not None and workers < 1:
+            fail(RoadtrainValidationError("--workers", workers, "must be >= 1"))
+        _sensitivity(vehicle, scheme.value, out, workers)
         return
     with Progress(console=console, transient=True) as progress:
         task = progress.add_task("assessing", total=len(pbs.STANDARDS))
@@ -103,15 +110,28 @@ def pbs_command(
     )
 
 
-def _sensitivity(vehicle: object, scheme: str, out: Path) -> None:
-    """Run the sensitivity test, print the worst level per standard and write the JSON."""
+def _sensitivity(vehicle: object, scheme: str, out: Path, workers: int | None) -> None:
+    """Run the sensitivity test as a campaign, print the worst level per standard, write JSON."""
     import json
 
+    from roadtrain.campaign.runner import Executor
+    from roadtrain.campaign.sensitivity import run_sensitivity
     from roadtrain.files import write_text_atomic
-    from roadtrain.pbs.sensitivity import sensitivity
 
-    with console.status("sensitivity test (every variant assessed)"):
-        report = sensitivity(vehicle, scheme)  # type: ignore[arg-type]
+    with Progress(console=console, transient=True) as bar:
+        task = bar.add_task("sensitivity variants", total=None)
+
+        def step(p: object) -> None:
+            bar.update(task, completed=p.done, total=p.total)  # type: ignore[attr-defined]
+
+        report, errors = run_sensitivity(
+            vehicle,  # type: ignore[arg-type]
+            scheme,
+            out=out / "sensitivity",
+            executor=Executor.SERIAL if workers == 1 else Executor.LOCAL,
+            workers=workers,
+            progress=step,
+        )
     table = Table(
         "characteristic",
         "nominal",
@@ -131,7 +151,9 @@ def _sensitivity(vehicle: object, scheme: str, out: Path) -> None:
             safe(s.worst_variant),
         )
     console.print(table)
-    out.mkdir(parents=True, exist_ok=True)
+    for code, error in errors.items():
+        console.print(f"[red]variant {safe(code)} not assessed:[/] {safe(error)}")
     path = out / "sensitivity.json"
-    write_text_atomic(path, json.dumps(report.to_dict(), indent=1))
-    console.print(f"wrote {safe(path)}")
+    summary = {**report.to_dict(), "failed_variants": errors}
+    write_text_atomic(path, json.dumps(summary, indent=1))
+    console.print(f"wrote {safe(path)} (campaign folder {safe(out / 'sensitivity')})")

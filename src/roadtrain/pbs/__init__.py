@@ -285,9 +285,12 @@ def assess(
     )
     chosen = [s for s in STANDARDS if standards is None or s.info.standard in standards]
     results = []
-    for standard in chosen:
-        result = assess_standard(standard, ctx)
-        results.append(result)
-        if progress is not None:
-            progress(standard, result)
+    from roadtrain.pbs.batch import single_blas_thread
+
+    with single_blas_thread():  # small dense algebra only: threads cost more than they give
+        for standard in chosen:
+            result = assess_standard(standard, ctx)
+            results.append(result)
+            if progress is not None:
+                progress(standard, result)
     return AssessmentReport(combination, ctx.scheme, tuple(results), ctx.conditions_note)

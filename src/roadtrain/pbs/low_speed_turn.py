@@ -27,6 +27,7 @@ the turn, 0 on the guide path).
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -34,7 +35,7 @@ import numpy as np
 from roadtrain.models import KinematicModel, OneTrackModel
 from roadtrain.pbs.common import ManoeuvreFailed
 from roadtrain.pbs.context import Assessment
-from roadtrain.pbs.quasi_static import LOW_SPEED, LowSpeedModel, guide_point, march
+from roadtrain.pbs.quasi_static import LOW_SPEED, LowSpeedModel, MarchCase, guide_point, march_many
 from roadtrain.quantities import check_positive, quantity
 from roadtrain.sim import Simulation, SimulationResult, Tabulated
 
@@ -42,6 +43,7 @@ __all__ = [
     "LOW_SPEED_TURN_ID",
     "LowSpeedTurn",
     "TurnRun",
+    "run_low_speed_turns_tyre",
     "outline_points",
     "path_coordinates",
     "run_low_speed_turn",
@@ -251,28 +253,56 @@ def run_low_speed_turn_tyre(model: OneTrackModel, turn: LowSpeedTurn) -> TurnRun
     ManoeuvreFailed
         If no equilibrium is found along the path.
     """
-    gx, gy = guide_point(model)
-    length = model.combination.total_length
-    distance = turn.approach + turn.radius * np.pi / 2 + length + turn.exit_margin
-    x0 = model.initial_state(x=-turn.approach - gx, y=-gy)
-    result = march(
-        model,
-        lambda x, y: _guide_offset(x, y, turn),
-        guide_x=gx,
-        guide_y=gy,
-        x0=x0,
-        distance=distance,
-        step=turn.step,
-    )
-    psi = result["yaw_0"]
-    px = result["x_0"] + gx * np.cos(psi) - gy * np.sin(psi)
-    py = result["y_0"] + gx * np.sin(psi) + gy * np.cos(psi)
-    _, offset = path_coordinates(px, py, turn)
-    steer = result.inputs[:, 0]
-    if np.max(np.abs(steer)) > np.radians(80.0):
-        raise ManoeuvreFailed("the turn needs more than 80 degrees of steer")
-    wheelbase = gx - float(model.system.kinematic_axle_x[0])
-    return TurnRun(turn, result, steer, float(np.max(np.abs(offset))), wheelbase, -gy, LOW_SPEED)
+    out = run_low_speed_turns_tyre([model], turn)[0]
+    if isinstance(out, ManoeuvreFailed):
+        raise out
+    return out
+
+
+def run_low_speed_turns_tyre(
+    models: Sequence[OneTrackModel], turn: LowSpeedTurn
+) -> list[TurnRun | ManoeuvreFailed]:
+    """:func:`run_low_speed_turn_tyre` of several models of one structure, marched as one batch
+    (:func:`~roadtrain.pbs.quasi_static.march_many`; each member's run is that of the single
+    march; members of other total lengths stop at their own distances).
+
+    Returns
+    -------
+    list
+        Per model its :class:`TurnRun` or the :class:`ManoeuvreFailed` it ended with.
+    """
+    cases = []
+    for model in models:
+        gx, gy = guide_point(model)
+        length = model.combination.total_length
+        distance = turn.approach + turn.radius * np.pi / 2 + length + turn.exit_margin
+        x0 = model.initial_state(x=-turn.approach - gx, y=-gy)
+        cases.append(
+            MarchCase(
+                model, lambda x, y: _guide_offset(x, y, turn), float(gx), float(gy), x0, distance
+            )
+        )
+    marched = dict(enumerate(march_many(cases, step=turn.step)))
+    out: list[TurnRun | ManoeuvreFailed] = []
+    for k, model in enumerate(models):
+        result = marched[k]
+        if isinstance(result, ManoeuvreFailed):
+            out.append(result)
+            continue
+        gx, gy = cases[k].guide_x, cases[k].guide_y
+        psi = result["yaw_0"]
+        px = result["x_0"] + gx * np.cos(psi) - gy * np.sin(psi)
+        py = result["y_0"] + gx * np.sin(psi) + gy * np.cos(psi)
+        _, offset = path_coordinates(px, py, turn)
+        steer = result.inputs[:, 0]
+        if np.max(np.abs(steer)) > np.radians(80.0):
+            out.append(ManoeuvreFailed("the turn needs more than 80 degrees of steer"))
+            continue
+        wheelbase = gx - float(model.system.kinematic_axle_x[0])
+        out.append(
+            TurnRun(turn, result, steer, float(np.max(np.abs(offset))), wheelbase, -gy, LOW_SPEED)
+        )
+    return out
 
 
 def turn_run(assessment: Assessment) -> TurnRun:

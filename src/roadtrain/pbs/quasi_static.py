@@ -21,7 +21,8 @@ available as :attr:`LowSpeedModel.KINEMATIC` (documented error: see ``KINEMATIC_
 from __future__ import annotations
 
 import enum
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
@@ -32,7 +33,7 @@ from roadtrain.models.one_track_equations import AXLE_OUT_SIZE, UNIT_OUT_SIZE, u
 from roadtrain.pbs.common import ManoeuvreFailed
 from roadtrain.sim import SimulationResult
 
-__all__ = ["KINEMATIC_ERROR", "LOW_SPEED", "LowSpeedModel", "march"]
+__all__ = ["KINEMATIC_ERROR", "LOW_SPEED", "LowSpeedModel", "MarchCase", "march", "march_many"]
 
 #: Speed of the quasi-static low-speed runs [m/s] (1 km/h).
 LOW_SPEED = 1.0 / 3.6
@@ -105,89 +106,191 @@ def march(
     ManoeuvreFailed
         If the equilibrium cannot be found (Newton does not converge).
     """
-    p = model.packed
-    n, nq = p.n_units, model.nq
-    arrays = p.arrays()
-    dyn = model.dynamics
+    out = march_many(
+        [MarchCase(model, guide, guide_x, guide_y, np.asarray(x0, dtype=float), distance)],
+        step=step,
+        gain=gain,
+        tolerance=tolerance,
+    )[0]
+    if isinstance(out, ManoeuvreFailed):
+        raise out
+    return out
+
+
+@dataclass(frozen=True, slots=True)
+class MarchCase:
+    """One member of :func:`march_many`: model, guide path, guide point [m], start state and
+    the distance the prime mover travels [m]."""
+
+    model: OneTrackModel
+    guide: Callable[[float, float], tuple[float, float, float]]
+    guide_x: float = field(metadata={"unit": "m"})
+    guide_y: float = field(metadata={"unit": "m"})
+    x0: np.ndarray
+    distance: float = field(metadata={"unit": "m"})
+
+
+def march_many(
+    cases: Sequence[MarchCase],
+    *,
+    step: float = 0.1,
+    gain: float = 2.0,
+    tolerance: float = 1e-9,
+) -> list[SimulationResult | ManoeuvreFailed]:
+    """:func:`march` of several models of one structure in lock-step (one batch).
+
+    Every member follows exactly the single march's algorithm (its own chord Jacobian, refactored
+    when its Newton iteration stalls, its own convergence test); the arrays of all members are
+    updated together, so the per-step cost of the numpy work is shared and only the equations
+    are evaluated per member. A member that finds no equilibrium drops out with its
+    :class:`ManoeuvreFailed`; the others go on. A member stops at its own distance: the march is
+    causal, so its samples are those of its single march, whatever the others' distances.
+
+    Returns
+    -------
+    list
+        Per member its :class:`SimulationResult` or the :class:`ManoeuvreFailed` it ended with.
+    """
+    first = cases[0].model
+    p = first.packed
+    n, nq = p.n_units, first.nq
+    n_steer, n_axles = p.n_steer, p.n_axles
+    m = len(cases)
+    for c in cases:
+        other = c.model.packed
+        if (other.n_units, other.n_steer, other.n_axles, c.model.nq) != (n, n_steer, n_axles, nq):
+            raise ValueError("march_many needs models of one structure")
+    arrays = [c.model.packed.arrays() for c in cases]
+    dyns = [c.model.dynamics for c in cases]
     unit_out = np.zeros((n, UNIT_OUT_SIZE))
     axle_out = np.zeros((p.n_axles, AXLE_OUT_SIZE))
-    weights = _drive_weights(model)
-    n_steer, n_axles = p.n_steer, p.n_axles
+    weights = np.array([_drive_weights(c.model) for c in cases])
+    gx = np.array([c.guide_x for c in cases])
+    gy = np.array([c.guide_y for c in cases])
     v = LOW_SPEED
     n_unknown = n + 3  # steer, drive force, vy_0, r_0, articulation rates
     velocity_slots = [nq + 1, nq + 2, *range(nq + 3, 2 * nq)]
 
-    def assemble(q: np.ndarray, w: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        x = np.empty(2 * nq)
-        x[:nq] = q
-        x[nq] = v
-        x[velocity_slots] = w[2:]
-        u = np.zeros(n_steer + n_axles + 1)
-        u[0] = w[0]
-        u[n_steer : n_steer + n_axles] = w[1] * weights
+    def assemble(q: np.ndarray, w: np.ndarray, k: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        x = np.empty((len(k), 2 * nq))
+        x[:, :nq] = q
+        x[:, nq] = v
+        x[:, velocity_slots] = w[:, 2:]
+        u = np.zeros((len(k), n_steer + n_axles + 1))
+        u[:, 0] = w[:, 0]
+        u[:, n_steer : n_steer + n_axles] = w[:, 1:2] * weights[k]
         return x, u
 
-    def residual(q: np.ndarray, w: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        x, u = assemble(q, w)
-        dx = np.asarray(dyn(x, u, *arrays, unit_out, axle_out))
-        psi = q[2]
+    def residual(q: np.ndarray, w: np.ndarray, k: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        x, u = assemble(q, w, k)
+        dx = np.empty_like(x)
+        for row, member in enumerate(k):
+            dx[row] = dyns[member](x[row], u[row], *arrays[member], unit_out, axle_out)
+        psi = q[:, 2]
         c, s = np.cos(psi), np.sin(psi)
-        px = q[0] + guide_x * c - guide_y * s
-        py = q[1] + guide_x * s + guide_y * c
-        offset, nx, ny = guide(px, py)
-        vpx = x[nq] - x[nq + 2] * guide_y
-        vpy = x[nq + 1] + x[nq + 2] * guide_x
+        px = q[:, 0] + gx[k] * c - gy[k] * s
+        py = q[:, 1] + gx[k] * s + gy[k] * c
+        normal = np.array(
+            [cases[member].guide(a, b) for member, a, b in zip(k, px, py, strict=True)]
+        )
+        vpx = x[:, nq] - x[:, nq + 2] * gy[k]
+        vpy = x[:, nq + 1] + x[:, nq + 2] * gx[k]
         vgx, vgy = vpx * c - vpy * s, vpx * s + vpy * c
-        res = np.empty(n_unknown)
-        res[:-1] = dx[nq:] / 9.80665  # generalised accelerations, in g-like units
-        res[-1] = (vgx * nx + vgy * ny + gain * v * offset) / v
-        return res, dx[:nq]
-
-    from scipy.linalg import lu_factor, lu_solve
+        res = np.empty((len(k), n_unknown))
+        res[:, :-1] = dx[:, nq:] / 9.80665  # generalised accelerations, in g-like units
+        res[:, -1] = (vgx * normal[:, 1] + vgy * normal[:, 2] + gain * v * normal[:, 0]) / v
+        return res, dx[:, :nq]
 
     scale = np.array([1e-4, 1e2, *([1e-4 * v] * (n + 1))])
-    lu: Any = None
+    chord = np.zeros((m, n_unknown, n_unknown))  # inverses of the reused Newton Jacobians
+    failed: dict[int, ManoeuvreFailed] = {}
 
-    def factor(q: np.ndarray, w: np.ndarray) -> Any:
-        r0, _ = residual(q, w)
-        jac = np.empty((n_unknown, n_unknown))
+    def factor(q: np.ndarray, w: np.ndarray, k: np.ndarray) -> np.ndarray:
+        r0, _ = residual(q, w, k)
+        jac = np.empty((len(k), n_unknown, n_unknown))
         for j in range(n_unknown):
             dw = w.copy()
-            dw[j] += scale[j]
-            jac[:, j] = (residual(q, dw)[0] - r0) / scale[j]
-        return lu_factor(jac)
+            dw[:, j] += scale[j]
+            jac[:, :, j] = (residual(q, dw, k)[0] - r0) / scale[j]
+        # each chord is reused over many Newton steps: its inverse (a small dense matrix) makes
+        # each step one product instead of a LAPACK call
+        inverse = np.full_like(jac, np.nan)
+        for row in range(len(k)):
+            try:
+                inverse[row] = np.linalg.inv(jac[row])
+            except np.linalg.LinAlgError:
+                pass  # NaN: this member's iteration cannot converge and it drops out
+        return inverse
 
-    def solve(q: np.ndarray, w: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        nonlocal lu
+    def solve(
+        q: np.ndarray, w: np.ndarray, k: np.ndarray, fresh: bool
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Equilibria of members ``k``; returns speeds, position rates and a converged mask."""
+        out_w, out_qdot = w.copy(), np.zeros((len(k), nq))
+        done = np.zeros(len(k), dtype=bool)
         for attempt in range(2):
-            if lu is None or attempt == 1:
-                lu = factor(q, w)
-            trial = w.copy()
+            todo = np.flatnonzero(~done)
+            if attempt == 1 or fresh:
+                chord[k[todo]] = factor(q[todo], w[todo], k[todo])
+            trial = w[todo].copy()
             for _ in range(6):
-                res, qdot = residual(q, trial)
-                if float(np.max(np.abs(res))) < tolerance:
-                    return trial, qdot
-                trial = trial - lu_solve(lu, res)
-        raise ManoeuvreFailed("no quasi-static equilibrium of the one-track model at 1 km/h")
+                if len(todo) == 0:
+                    break
+                res, qdot = residual(q[todo], trial, k[todo])
+                ok = np.max(np.abs(res), axis=1) < tolerance
+                out_w[todo[ok]], out_qdot[todo[ok]] = trial[ok], qdot[ok]
+                done[todo[ok]] = True
+                keep = ~ok
+                todo, trial = todo[keep], trial[keep]
+                trial = trial - np.einsum("kij,kj->ki", chord[k[todo]], res[keep])
+            if done.all():
+                break
+        return out_w, out_qdot, done
 
     # Adams-Bashforth 2 in distance (one equilibrium per step), linear predictor of the speeds
-    n_steps = int(np.ceil(distance / step))
+    own_steps = np.array([int(np.ceil(c.distance / step)) for c in cases])
+    n_steps = int(own_steps.max())
     dt = step / v
-    q = np.asarray(x0[:nq], dtype=float).copy()
-    w_prev = w = np.zeros(n_unknown)
+    q = np.array([np.asarray(c.x0[:nq], dtype=float) for c in cases])
+    w_prev = w = np.zeros((m, n_unknown))
     qdot_prev: np.ndarray | None = None
-    states = np.empty((n_steps + 1, 2 * nq))
-    inputs = np.empty((n_steps + 1, n_steer + n_axles + 1))
+    states = np.empty((m, n_steps + 1, 2 * nq))
+    inputs = np.empty((m, n_steps + 1, n_steer + n_axles + 1))
+    alive = np.arange(m)
     for i in range(n_steps + 1):
         guess = 2.0 * w - w_prev if i > 1 else w
-        w_prev, (w, qdot) = w, solve(q, guess)
-        states[i], inputs[i] = assemble(q, w)
+        new_w, qdot, done = solve(q[alive], guess[alive], alive, fresh=i == 0)
+        for member in alive[~done]:
+            failed[int(member)] = ManoeuvreFailed(
+                "no quasi-static equilibrium of the one-track model at 1 km/h"
+            )
+        w_prev = w
+        w = w.copy()
+        w[alive] = new_w
+        x, u = assemble(q[alive], new_w, alive)
+        states[alive, i], inputs[alive, i] = x, u
+        full_qdot = np.zeros((m, nq))
+        full_qdot[alive] = qdot
         if qdot_prev is None:
-            q = q + dt * qdot
+            q = q + dt * full_qdot
         else:
-            q = q + dt * (1.5 * qdot - 0.5 * qdot_prev)
-        qdot_prev = qdot
-    return _result(model, np.arange(n_steps + 1) * dt, states, inputs)
+            q = q + dt * (1.5 * full_qdot - 0.5 * qdot_prev)
+        qdot_prev = full_qdot
+        alive = alive[done & (own_steps[alive] > i)]
+        if len(alive) == 0:
+            break
+    time = np.arange(n_steps + 1) * dt
+    return [
+        failed[k]
+        if k in failed
+        else _result(
+            c.model,
+            time[: own_steps[k] + 1],
+            states[k, : own_steps[k] + 1],
+            inputs[k, : own_steps[k] + 1],
+        )
+        for k, c in enumerate(cases)
+    ]
 
 
 def _result(

@@ -15,11 +15,13 @@ nominal and the **worst** level and value and the parameter variation that sets 
 failed or not-completed standard is worse than any level, then the higher level, then the value
 further on the failing side of the limit).
 
-Runs: the variants differ in their parameters, so until the models take parameters at run time
-(issue "One bound System", ``sys9``) each variant is its own set of simulations, run in a loop
-here (the speed variants share the model but not the initial state, which
-:class:`~roadtrain.sim.BatchSimulation` shares); a test checks that the worst case reported
-equals a brute-force loop over :func:`roadtrain.pbs.assess` for the same variants.
+Runs: all variants are assessed as one batch (:func:`roadtrain.pbs.batch.assess_batch`: one
+linearisation call per structure for every variant and speed, runs shared between variants of
+identical models, one BLAS thread); a test checks that the worst case reported equals a
+brute-force loop over :func:`roadtrain.pbs.assess` for the same variants. Through the campaign
+layer (:func:`roadtrain.campaign.sensitivity.run_sensitivity`, used by ``roadtrain pbs
+--sensitivity``) the same batch is split into runs that resume and record failures; a variant is
+then named by its parameters (:func:`build_variant`).
 """
 
 from __future__ import annotations
@@ -38,11 +40,15 @@ from roadtrain.vehicle.unit import PRIME_MOVERS
 
 __all__ = [
     "DEFAULT_STANDARDS",
+    "PARAMETERS",
     "SensitivityReport",
     "StandardSensitivity",
     "Variant",
+    "build_variant",
     "rank_key",
     "sensitivity",
+    "summarise",
+    "variant_specs",
     "variants",
     "worst",
 ]
@@ -112,6 +118,105 @@ def _scale_tyres(c: Combination, factor: float, label: str) -> Combination:
     return dataclasses.replace(c, units=tuple(units), name=f"{c.name} [{label}]")
 
 
+def build_variant(
+    combination: Combination, parameter: str, step: float = 0.0, coupling: int = -1
+) -> Variant:
+    """The variant of ``combination`` named by its parameter and step.
+
+    Parameters
+    ----------
+    combination
+        The nominal combination.
+    parameter
+        ``"nominal"``, ``"payload"``, ``"cog-height"``, ``"cornering-stiffness"`` (relative
+        ``step``, -0.1 = -10 %), ``"coupling-position"`` (hitch of ``coupling`` moved by ``step``
+        [m]) or ``"speed"`` (``step`` as a fraction of the tolerance, within [-1, 1]).
+    step
+        The step (see ``parameter``).
+    coupling
+        Coupling index of a coupling-position variant.
+
+    Raises
+    ------
+    RoadtrainValidationError
+        For an unknown parameter, a coupling that does not exist or a speed step outside the
+        tolerance; a varied combination that is invalid raises its own validation error.
+    """
+    from roadtrain.errors import RoadtrainValidationError
+
+    step = float(step)
+    if parameter == "nominal":
+        return Variant(parameter="nominal", label="nominal", combination=combination)
+    if parameter in ("payload", "cog-height", "cornering-stiffness"):
+        pct = f"{step * 100:+g} %"
+        f = 1.0 + step
+        if parameter == "payload":
+            label = f"payload {pct}"
+            varied = _scale_units(combination, label, mass=f, yaw_inertia=f)
+        elif parameter == "cog-height":
+            label = f"CoG height {pct}"
+            varied = _scale_units(combination, label, cog_height=f)
+        else:
+            label = f"cornering stiffness {pct}"
+            varied = _scale_tyres(combination, f, label)
+        return Variant(parameter=parameter, label=label, combination=varied)
+    if parameter == "coupling-position":
+        if not 0 <= coupling < len(combination.couplings):
+            raise RoadtrainValidationError(
+                "coupling",
+                coupling,
+                f"must be a coupling index 0..{len(combination.couplings) - 1}",
+            )
+        label = f"coupling {coupling} hitch {step:+g} m"
+        varied = dataclasses.replace(
+            combination,
+            couplings=tuple(
+                dataclasses.replace(c, towing_x=c.towing_x + step) if k == coupling else c
+                for k, c in enumerate(combination.couplings)
+            ),
+            name=f"{combination.name} [{label}]",
+        )
+        return Variant(parameter=parameter, label=label, combination=varied)
+    if parameter == "speed":
+        if not abs(step) <= 1.0:
+            raise RoadtrainValidationError("step", step, "a speed step must be within [-1, 1]")
+        return Variant(
+            parameter="speed",
+            label=f"test speeds {step * SPEED_TOLERANCE * 3.6:+g} km/h",
+            combination=combination,
+            speed_offset=step * SPEED_TOLERANCE,
+        )
+    raise RoadtrainValidationError("parameter", parameter, f"must be one of {list(PARAMETERS)}")
+
+
+#: The risk-sensitive parameters :func:`build_variant` varies.
+PARAMETERS = (
+    "nominal",
+    "payload",
+    "cog-height",
+    "cornering-stiffness",
+    "coupling-position",
+    "speed",
+)
+
+
+def variant_specs(
+    combination: Combination,
+    *,
+    steps: Sequence[float] = (-0.1, 0.1),
+    coupling_shift: Sequence[float] = (-0.1, 0.1),
+    speed_steps: Sequence[float] = (-1.0, 1.0),
+) -> list[tuple[str, float, int]]:
+    """``(parameter, step, coupling)`` of every variant :func:`variants` builds (nominal first)."""
+    out: list[tuple[str, float, int]] = [("nominal", 0.0, -1)]
+    for s in steps:
+        out += [("payload", s, -1), ("cog-height", s, -1), ("cornering-stiffness", s, -1)]
+    for j in range(len(combination.couplings)):
+        out += [("coupling-position", d, j) for d in coupling_shift]
+    out += [("speed", s, -1) for s in speed_steps if abs(s) <= 1.0]
+    return out
+
+
 def variants(
     combination: Combination,
     scheme: Scheme = Scheme.NTC,
@@ -127,7 +232,7 @@ def variants(
     combination
         The nominal combination.
     scheme
-        Whose test speeds the speed variants deviate from.
+        Whose test speeds the speed variants deviate from (the tolerance is the same for both).
     steps
         Relative steps of payload, CoG height and cornering stiffness (-0.1 = -10 %).
     coupling_shift
@@ -141,59 +246,15 @@ def variants(
         Variants that are valid combinations (an invalid one, e.g. a hitch moved off its body,
         is left out).
     """
-    out = [Variant(parameter="nominal", label="nominal", combination=combination)]
-
-    def add(parameter: str, label: str, build: object) -> None:
+    out = []
+    specs = variant_specs(
+        combination, steps=steps, coupling_shift=coupling_shift, speed_steps=speed_steps
+    )
+    for parameter, step, coupling in specs:
         try:
-            varied = build()  # type: ignore[operator]
+            out.append(build_variant(combination, parameter, step, coupling))
         except (RoadtrainError, ValueError):
-            return
-        out.append(Variant(parameter=parameter, label=label, combination=varied))
-
-    for s in steps:
-        pct = f"{s * 100:+g} %"
-        f = 1.0 + s
-        add(
-            "payload",
-            f"payload {pct}",
-            lambda f=f, p=pct: _scale_units(combination, f"payload {p}", mass=f, yaw_inertia=f),
-        )
-        add(
-            "cog-height",
-            f"CoG height {pct}",
-            lambda f=f, p=pct: _scale_units(combination, f"CoG height {p}", cog_height=f),
-        )
-        add(
-            "cornering-stiffness",
-            f"cornering stiffness {pct}",
-            lambda f=f, p=pct: _scale_tyres(combination, f, f"cornering stiffness {p}"),
-        )
-    for j, coupling in enumerate(combination.couplings):
-        for d in coupling_shift:
-            label = f"coupling {j} hitch {d:+g} m"
-            add(
-                "coupling-position",
-                label,
-                lambda j=j, d=d, label=label, c0=coupling: dataclasses.replace(
-                    combination,
-                    couplings=tuple(
-                        dataclasses.replace(c, towing_x=c.towing_x + d) if k == j else c
-                        for k, c in enumerate(combination.couplings)
-                    ),
-                    name=f"{combination.name} [{label}]",
-                ),
-            )
-    for s in speed_steps:
-        if abs(s) > 1.0:
             continue
-        out.append(
-            Variant(
-                parameter="speed",
-                label=f"test speeds {s * SPEED_TOLERANCE * 3.6:+g} km/h",
-                combination=combination,
-                speed_offset=s * SPEED_TOLERANCE,
-            )
-        )
     return out
 
 
@@ -265,6 +326,39 @@ class SensitivityReport:
         }
 
 
+def summarise(
+    combination: Combination,
+    scheme: Scheme,
+    runs: Sequence[Variant],
+    results: Sequence[Sequence[StandardResult]],
+    standards: Sequence[str],
+) -> SensitivityReport:
+    """Nominal and worst per standard from the results of every variant (``results[k]`` are
+    the results of ``runs[k]``; the nominal is the first variant)."""
+    per_standard: dict[str, list[tuple[str, StandardResult]]] = {s: [] for s in standards}
+    parameter_of = {v.label: v.parameter for v in runs}
+    for v, variant_results in zip(runs, results, strict=True):
+        for r in variant_results:
+            if r.standard in per_standard:
+                per_standard[r.standard].append((v.label, r))
+    rows = []
+    for name in standards:
+        found = per_standard[name]
+        if not found:
+            continue
+        label, worst_result = worst(found)
+        rows.append(
+            StandardSensitivity(
+                standard=name,
+                nominal=found[0][1],
+                worst=worst_result,
+                worst_variant=label,
+                worst_parameter=parameter_of[label],
+            )
+        )
+    return SensitivityReport(combination, scheme, tuple(runs), tuple(rows))
+
+
 def sensitivity(
     combination: Combination,
     scheme: Scheme | str = Scheme.NTC,
@@ -272,7 +366,8 @@ def sensitivity(
     standards: Sequence[str] = DEFAULT_STANDARDS,
     variant_list: Sequence[Variant] | None = None,
 ) -> SensitivityReport:
-    """Assess every variant and report the worst level per standard with its parameter.
+    """Assess every variant (as one batch, in this process) and report the worst level per
+    standard with its parameter.
 
     Parameters
     ----------
@@ -290,29 +385,12 @@ def sensitivity(
     SensitivityReport
         Nominal and worst per standard.
     """
-    from roadtrain.pbs import _scheme, assess
+    from roadtrain.pbs import _scheme
+    from roadtrain.pbs.batch import assess_batch
 
     chosen = _scheme(scheme)
     runs = list(variant_list) if variant_list is not None else variants(combination, chosen)
-    per_standard: dict[str, list[tuple[str, StandardResult]]] = {s: [] for s in standards}
-    parameter_of = {v.label: v.parameter for v in runs}
-    for v in runs:
-        report = assess(v.combination, chosen, speed_offset=v.speed_offset, standards=standards)
-        for r in report:
-            per_standard[r.standard].append((v.label, r))
-    rows = []
-    for name in standards:
-        results = per_standard[name]
-        if not results:
-            continue
-        label, worst_result = worst(results)
-        rows.append(
-            StandardSensitivity(
-                standard=name,
-                nominal=results[0][1],
-                worst=worst_result,
-                worst_variant=label,
-                worst_parameter=parameter_of[label],
-            )
-        )
-    return SensitivityReport(combination, chosen, tuple(runs), tuple(rows))
+    reports = assess_batch(
+        [(v.combination, v.speed_offset) for v in runs], chosen, standards=standards
+    )
+    return summarise(combination, chosen, runs, [r.results for r in reports], standards)

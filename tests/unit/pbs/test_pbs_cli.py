@@ -2,7 +2,10 @@
 
 from __future__ import annotations
 
+import json
 from pathlib import Path
+
+import pytest
 
 from typer.testing import CliRunner
 
@@ -38,3 +41,43 @@ def test_pbs_command_rejects_speeds_before_assessing(tmp_path: Path) -> None:
         ["pbs", "tractor_semitrailer_6x2", "--speed", "1", "--override-conditions"],
     )
     assert result.exit_code == 2  # walking pace is never a high-speed test
+
+
+def test_pbs_sensitivity_rejects_bad_workers(tmp_path: Path) -> None:
+    result = CliRunner().invoke(
+        app,
+        [
+            "pbs",
+            "tractor_semitrailer_6x2",
+            "--sensitivity",
+            "--workers",
+            "0",
+            "--out",
+            str(tmp_path),
+        ],
+    )
+    assert result.exit_code == 2 and "--workers" in result.output
+
+
+@pytest.mark.slow
+def test_pbs_sensitivity_runs_as_a_resumable_campaign(tmp_path: Path) -> None:
+    """`--sensitivity` goes through the campaign layer: rows per variant, resumed on a rerun."""
+    args = [
+        "pbs",
+        "tractor_semitrailer_6x2",
+        "--sensitivity",
+        "--workers",
+        "1",
+        "--out",
+        str(tmp_path),
+    ]
+    first = CliRunner().invoke(app, args)
+    assert first.exit_code == 0, first.output
+    summary = json.loads((tmp_path / "sensitivity.json").read_text())
+    assert summary["n_variants"] == len(summary["variants"]) >= 10
+    assert {s["standard"] for s in summary["standards"]} >= {"yaw-damping", "tail-swing"}
+    runs = sorted((tmp_path / "sensitivity" / "runs").rglob("*.parquet"))
+    assert len(runs) > summary["n_variants"]  # one file per run, plus results.parquet
+    again = CliRunner().invoke(app, args)
+    assert again.exit_code == 0, again.output
+    assert json.loads((tmp_path / "sensitivity.json").read_text()) == summary
