@@ -1,5 +1,6 @@
 """``roadtrain demo --quick`` end to end: its report's contents, then the report in a real
-headless Chromium (no console errors, the animation advances, PBS table and figures present).
+headless Chromium (no console errors, the animation advances, PBS table and figures present);
+the PBS certificate (``roadtrain pbs``, the same shared report) in the same browser.
 
 The browser part skips cleanly when chromium or chromedriver is absent; CI installs Debian's
 ``chromium`` and ``chromium-driver`` (``.ci/run``). Screenshots are kept in
@@ -148,6 +149,56 @@ def test_demo_report_in_headless_chromium(demo: tuple[Path, str], tmp_path: Path
             svg = browser.find_elements(By.CSS_SELECTOR, f"#{ident} .main-svg")
             assert svg, f"figure {ident} not drawn"
         browser.save_screenshot(str(_artefacts() / "demo_report.png"))
+        errors = [e for e in browser.get_log("browser") if e["level"] == "SEVERE"]
+        assert not errors, errors
+    finally:
+        browser.quit()
+
+
+@pytest.fixture(scope="module")
+def pbs_page(tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, int]:
+    from roadtrain import pbs
+    from roadtrain.parameter_sets import load_combination
+    from roadtrain.viz.pbs_report import write_report
+
+    report = pbs.assess(load_combination("tractor_semitrailer_6x2"), "ntc")
+    files = write_report(report, tmp_path_factory.mktemp("pbs"))
+    return files["html"], len(report)
+
+
+def test_pbs_report_in_headless_chromium(pbs_page: tuple[Path, int], tmp_path: Path) -> None:
+    """The PBS certificate (shared report) renders every figure with no console error."""
+    from selenium.webdriver.common.by import By
+
+    page, n_standards = pbs_page
+    browser = _browser(tmp_path / "profile")
+    figures = (
+        "vehicle-drawing",
+        "pbs-lane-change-paths",
+        "pbs-lane-change-ay",
+        "pbs-swept-path",
+        "pbs-yaw-damping",
+    )
+    try:
+        browser.get(page.resolve().as_uri())
+        deadline = time.monotonic() + 60
+        drawn: list[str] = []
+        while time.monotonic() < deadline:
+            drawn = [
+                f for f in figures if browser.find_elements(By.CSS_SELECTOR, f"#{f} .main-svg")
+            ]
+            if len(drawn) == len(figures):
+                break
+            time.sleep(0.2)
+        assert drawn == list(figures), f"figures not drawn: {set(figures) - set(drawn)}"
+        rows = browser.find_elements(By.CSS_SELECTOR, "table#pbs-table tbody tr")
+        assert len(rows) == n_standards
+        labels = browser.execute_script(
+            "return document.getElementById('vehicle-drawing').layout.annotations"
+            ".map(function (a) { return a.text; });"
+        )
+        assert "14.30 m" in labels  # the overall length of the tractor-semitrailer
+        browser.save_screenshot(str(_artefacts() / "pbs_report.png"))
         errors = [e for e in browser.get_log("browser") if e["level"] == "SEVERE"]
         assert not errors, errors
     finally:

@@ -13,6 +13,7 @@ from roadtrain.cli.common import (
     EXIT_NOT_OK,
     check_finite_option,
     check_output_dir,
+    check_output_file,
     console,
     fail,
     safe,
@@ -111,6 +112,11 @@ def simulate(
         help="Refuse a run whose channel data would exceed this size [MB] (estimated before "
         "the run); raise it to allow longer runs.",
     ),
+    report: Path | None = typer.Option(
+        None,
+        help="Also write the model-validity report (self-contained HTML) to this file: the "
+        "run's status, the ranges it left and the channels that left them.",
+    ),
 ) -> None:
     """Simulate a combination in a standard manoeuvre; write Parquet (+CSV) and a figure.
 
@@ -135,6 +141,8 @@ def simulate(
     ):
         check_finite_option(name, value, positive=True)
     check_output_dir(out)
+    if report is not None:
+        check_output_file(report, "--report")
     try:
         vehicle = load_combination(combination)
         model = OneTrackModel(vehicle)
@@ -170,6 +178,8 @@ def simulate(
             files.append(result.to_csv(out / f"{stem}.csv"))
         result.plot(out / f"{stem}.png")
         files.append(out / f"{stem}.png")
+        if report is not None:
+            files.append(_validity_report(vehicle, result, reasons, stem, report))
     except RoadtrainError as exc:
         fail(exc)
     summary = {
@@ -192,6 +202,22 @@ def simulate(
         console.print(f"wrote {safe(path)}")
     if status != "ok":
         fail(status, code=EXIT_NOT_OK)
+
+
+def _validity_report(
+    vehicle: object, result: object, reasons: list[str], stem: str, path: Path
+) -> Path:
+    """Write the model-validity report of one run (:mod:`roadtrain.viz.validity_report`)."""
+    import dataclasses
+
+    from roadtrain.viz.report import Report
+    from roadtrain.viz.validity_report import validity_section
+
+    message = getattr(result, "message", "")
+    left = tuple(r for r in reasons if r != message or getattr(result, "completed", True))
+    run = dataclasses.replace(result, violations=left)  # type: ignore[type-var]
+    page = Report(f"Model validity: {stem}", [validity_section({stem: run}, combination=vehicle)])
+    return page.write(path)
 
 
 def _peak(values: object) -> float:

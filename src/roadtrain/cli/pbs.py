@@ -1,13 +1,15 @@
 """``roadtrain pbs``: assess a combination against the performance-based standards.
 
-Parses the arguments, calls :func:`roadtrain.pbs.assess`, prints the table and writes the
-report (:mod:`roadtrain.viz.pbs_report`). No logic lives here.
+Parses the arguments, calls :func:`roadtrain.pbs.assess` (and with ``--sensitivity`` the
+sensitivity campaign, :func:`roadtrain.campaign.sensitivity.run_sensitivity`), prints the tables
+and writes the certificate (:mod:`roadtrain.viz.pbs_report`). No logic lives here.
 """
 
 from __future__ import annotations
 
 import enum
 from pathlib import Path
+from typing import Any
 
 import typer
 from rich.progress import Progress
@@ -63,11 +65,8 @@ def pbs_command(
         vehicle = load_combination(combination)
     except RoadtrainError as exc:
         fail(exc)
-    if sensitivity:
-        if workers is not None and workers < 1:
-            fail(RoadtrainValidationError("--workers", workers, "must be >= 1"))
-        _sensitivity(vehicle, scheme.value, out, workers)
-        return
+    if workers is not None and workers < 1:
+        fail(RoadtrainValidationError("--workers", workers, "must be >= 1"))
     with Progress(console=console, transient=True) as progress:
         task = progress.add_task("assessing", total=len(pbs.STANDARDS))
 
@@ -101,8 +100,9 @@ def pbs_command(
         f"network level reached: {network if network is not None else 'none'} "
         f"({safe(report.network_level_note)})"
     )
+    varied = _sensitivity(vehicle, scheme.value, out, workers) if sensitivity else None
     try:
-        files = write_report(report, out)
+        files = write_report(report, out, sensitivity=varied)
     except RoadtrainError as exc:
         fail(exc)
     console.print(
@@ -110,8 +110,9 @@ def pbs_command(
     )
 
 
-def _sensitivity(vehicle: object, scheme: str, out: Path, workers: int | None) -> None:
-    """Run the sensitivity test as a campaign, print the worst level per standard, write JSON."""
+def _sensitivity(vehicle: object, scheme: str, out: Path, workers: int | None) -> Any:
+    """Run the sensitivity test as a campaign, print the worst level per standard, write JSON;
+    returns the :class:`~roadtrain.pbs.sensitivity.SensitivityReport` (for the report)."""
     import json
 
     from roadtrain.campaign.runner import Executor
@@ -157,3 +158,4 @@ def _sensitivity(vehicle: object, scheme: str, out: Path, workers: int | None) -
     summary = {**report.to_dict(), "failed_variants": errors}
     write_text_atomic(path, json.dumps(summary, indent=1))
     console.print(f"wrote {safe(path)} (campaign folder {safe(out / 'sensitivity')})")
+    return report

@@ -55,10 +55,19 @@ def test_report_opens(reports: dict[str, pbs.AssessmentReport], tmp_path: Path) 
     report = reports["a_double_6x4"]
     files = write_report(report, tmp_path)
     parser = _Collector()
-    parser.feed(files["html"].read_text(encoding="utf-8"))
-    assert parser.rows == len(report) + 1  # header + one row per standard
-    assert len(parser.images) == 4
-    assert all(src.startswith("data:image/png;base64,") for src in parser.images)
+    page = files["html"].read_text(encoding="utf-8")
+    parser.feed(page)
+    assert parser.images == []  # every figure is an interactive plotly figure now
+    for ident in (
+        "pbs-table",
+        "vehicle-drawing",
+        "pbs-lane-change-paths",
+        "pbs-lane-change-ay",
+        "pbs-swept-path",
+        "pbs-yaw-damping",
+        "validity-table",
+    ):
+        assert f'id="{ident}"' in page, ident
     data = json.loads(files["json"].read_text(encoding="utf-8"))
     assert [r["standard"] for r in data["results"]] == [s.info.standard for s in pbs.STANDARDS]
     import pyarrow.parquet as pq
