@@ -17,7 +17,8 @@ does once for all variants what :func:`~roadtrain.pbs.assess` does once per vari
   height variants: the one-track model has no roll, CoG height only enters the static rollover
   threshold) and variants that differ only in the test speed share every manoeuvre run whose
   cache key matches (a low-speed turn at 1 km/h is the same run for every speed variant); the
-  static rollover threshold is shared only by identical combinations.
+  static rollover threshold is shared only by combinations that differ in nothing it reads
+  (the speed and cornering-stiffness variants of one combination).
 * **Low-speed turns as one batch.** The quasi-static 1 km/h march of the 90 degree turn
   (:func:`~roadtrain.pbs.quasi_static.march_many`) advances all distinct models of a structure
   in lock-step, each with its own Newton iteration, so the numpy work per step is shared.
@@ -270,6 +271,22 @@ def _model_key(c: Combination) -> Combination:
     return dataclasses.replace(c, units=units, name="")
 
 
+def _rollover_key(c: Combination) -> Combination:
+    """``c`` without what the static rollover threshold does not read: its name and the tyres'
+    cornering stiffness (the SRT's tilt-table balance loads each axle with ``W_k a_y / g``,
+    :mod:`roadtrain.models.rollover`; test: a cornering-stiffness variant's RA limit)."""
+    units = []
+    for u in c.units:
+        axles = tuple(
+            dataclasses.replace(a, tyre=dataclasses.replace(a.tyre, cornering_coefficient=1.0))  # type: ignore[type-var]
+            if hasattr(a.tyre, "cornering_coefficient")
+            else a
+            for a in u.axles
+        )
+        units.append(dataclasses.replace(u, axles=axles))
+    return dataclasses.replace(c, units=tuple(units), name="")
+
+
 def _high_speeds(ctx: Assessment) -> list[float]:
     if ctx.speed:
         return [ctx.speed]
@@ -324,7 +341,7 @@ def assess_batch(
         if ctx is not leader:  # the same models: share them and their runs
             ctx.__dict__["one_track"] = leader.one_track
             ctx.__dict__["kinematic"] = leader.kinematic
-        own = owns.setdefault(repr(dataclasses.replace(ctx.combination, name="")), {})
+        own = owns.setdefault(repr(_rollover_key(ctx.combination)), {})
         ctx._cache = _SharedCache(shared, own)
     chosen = [s for s in STANDARDS if standards is None or s.info.standard in standards]
     with single_blas_thread():

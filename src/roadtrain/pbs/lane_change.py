@@ -29,9 +29,10 @@ from roadtrain.models import LinearModel, OneTrackModel
 from roadtrain.pbs.common import ManoeuvreFailed
 from roadtrain.quantities import check_nonnegative, check_positive, quantity
 from roadtrain.sim import Simulation, SimulationResult, SpeedHold, Tabulated
+from roadtrain.sim.kernel import STATUS_OK
 from roadtrain.units import G
 
-__all__ = ["LANE_CHANGE_ID", "LaneChange", "LaneChangeRun"]
+__all__ = ["LANE_CHANGE_ID", "LaneChange", "LaneChangeRun", "first_axle_path"]
 
 LANE_CHANGE_ID = "sae-j2179-lane-change-v1"
 
@@ -165,6 +166,31 @@ def _invert(signal: np.ndarray, response: np.ndarray, keep: np.ndarray, n_fft: i
     return np.fft.irfft(steer, n_fft)[: len(signal)]
 
 
+def first_axle_path(sim: Simulation) -> np.ndarray:
+    """Lateral position of unit 0's first axle centre [m] (channel ``axle_y_0_0``) of a run,
+    from the kernel's recorded poses alone: an intermediate iteration of the path following
+    needs no full result (channels, validity checks), and this is the channel's own formula.
+
+    Raises
+    ------
+    ManoeuvreFailed
+        If the run diverges.
+    """
+    out = sim.kernel.integrate(
+        sim.initial_state,
+        sim.dt,
+        sim.n_steps,
+        ctrl_params=sim.controller.params(),
+        ctrl_state=sim.controller.initial_state().copy(),
+        **sim._kernel_args(),
+    )
+    if out["status"] != STATUS_OK:
+        raise ManoeuvreFailed(f"the lane change run {sim.result_from(out).message}")
+    poses = out["poses"]
+    lx = float(sim.system.axle_x[0])
+    return np.asarray(poses[:, 0, 1] + lx * np.sin(poses[:, 0, 2]))
+
+
 def run_lane_change(model: OneTrackModel, lin: LinearModel, spec: LaneChange) -> LaneChangeRun:
     """Run the path-following lane change on ``model`` (``lin``: linearised at ``spec.speed``).
 
@@ -191,12 +217,12 @@ def run_lane_change(model: OneTrackModel, lin: LinearModel, spec: LaneChange) ->
             dt=spec.dt,
             speed_hold=hold,
         )
-        result = sim.run()
-        if not result.completed:
-            raise ManoeuvreFailed(f"the lane change run {result.message}")
         if iteration == spec.iterations:
+            result = sim.run()
+            if not result.completed:
+                raise ManoeuvreFailed(f"the lane change run {result.message}")
             break
-        y = result["axle_y_0_0"]
+        y = first_axle_path(sim)
         acc = np.gradient(np.gradient(y, spec.dt), spec.dt)
         steer = steer + _invert(a_ref - acc, response, keep, n_fft)
     assert result is not None

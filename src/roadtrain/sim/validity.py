@@ -151,10 +151,27 @@ def jackknife_limit(combination: Combination) -> tuple[float, ...]:
     A dolly carries its towed unit above it, so a coupling behind a dolly gets the fifth
     wheel's range :data:`FIFTH_WHEEL_RANGE` instead.
     """
-    try:
-        return _limits(combination)
-    except TypeError:  # a combination holding an unhashable part: compute without the cache
-        return _limits.__wrapped__(combination)
+    # the limits depend on the plan-view geometry only: variants of other masses, CoG heights
+    # or tyres (a sensitivity test) share one computation
+    key = (
+        tuple((c.kind, c.towing_x, c.towed_x) for c in combination.couplings),
+        tuple((u.kind, u.body_front, u.body_rear, u.body_width) for u in combination.units),
+    )
+    return _limits_of_geometry(key, combination)
+
+
+#: Jack-knife limits by plan-view geometry (bounded: cleared when it reaches 256 entries).
+_GEOMETRY_LIMITS: dict[tuple[Any, ...], tuple[float, ...]] = {}
+
+
+def _limits_of_geometry(key: tuple[Any, ...], combination: Combination) -> tuple[float, ...]:
+    hit = _GEOMETRY_LIMITS.get(key)
+    if hit is None:
+        hit = _limits.__wrapped__(combination)
+        if len(_GEOMETRY_LIMITS) >= 256:
+            _GEOMETRY_LIMITS.clear()
+        _GEOMETRY_LIMITS[key] = hit
+    return hit
 
 
 def path_tolerance(width: float) -> float:
