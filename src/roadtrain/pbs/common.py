@@ -76,12 +76,13 @@ class Limit:
         Limit per network access level, level 1 (general access, the most demanding limit)
         first; a single value applies to every level.
     source
-        Citation and provenance tag of the numbers.
+        Citation and provenance tag of the numbers (the limit table's rows,
+        :class:`roadtrain.pbs.limits.RuleLimit`, derive it from their document and clause).
     """
 
     comparison: Comparison
     levels: tuple[float, ...]
-    source: str
+    source: str = ""
 
     def level_reached(self, value: float) -> int | None:
         """Best (lowest-numbered) level whose limit ``value`` meets, or ``None``."""

@@ -71,19 +71,21 @@ class Provenance(enum.Enum):
 
 
 @dataclass(frozen=True, slots=True, kw_only=True)
-class RuleLimit:
-    """One row of the limit table.
+class RuleLimit(Limit):
+    """One row of the limit table: a :class:`~roadtrain.pbs.common.Limit` (comparison, levels,
+    :meth:`~roadtrain.pbs.common.Limit.level_reached`) with where it comes from; its
+    ``source`` is the one-line citation with provenance, derived from the fields below.
 
     Parameters
     ----------
-    standard
-        Standard id.
-    scheme
-        Scheme label (``"ntc"``, ``"sweden"`` or ``"rtac"``).
     comparison
         Direction of the limit.
     levels
         Limit per network access level, level 1 first (one value: every level).
+    standard
+        Standard id.
+    scheme
+        Scheme label (``"ntc"``, ``"sweden"`` or ``"rtac"``).
     unit
         Unit of the levels.
     document
@@ -96,20 +98,19 @@ class RuleLimit:
 
     standard: str
     scheme: str
-    comparison: Comparison
-    levels: tuple[float, ...]
     unit: str
     document: str
     clause: str
     provenance: Provenance
 
-    @property
-    def source(self) -> str:
-        """One-line citation with provenance."""
-        return f"{self.document}, {self.clause} ({self.provenance.value}; see {PROVENANCE_FILE})"
+    def __post_init__(self) -> None:
+        citation = (
+            f"{self.document}, {self.clause} ({self.provenance.value}; see {PROVENANCE_FILE})"
+        )
+        object.__setattr__(self, "source", citation)
 
     def limit(self) -> Limit:
-        """As a :class:`~roadtrain.pbs.common.Limit`."""
+        """The plain :class:`~roadtrain.pbs.common.Limit` of this row (what results carry)."""
         return Limit(comparison=self.comparison, levels=self.levels, source=self.source)
 
 

@@ -87,3 +87,22 @@ def test_speed_outside_the_conditions_needs_an_override_and_is_reported() -> Non
     assert report.conditions_note == note
     assert all(note in r.message for r in report)
     assert report.network_level is None
+
+
+def test_table_rows_are_the_one_limit_shape() -> None:
+    """Item 4: a table row *is* a Limit (one shape, one level rule), citing its own clause."""
+    from roadtrain.pbs.common import Comparison, Limit
+    from roadtrain.pbs.limits import LIMITS
+
+    for row in LIMITS.values():
+        assert isinstance(row, Limit)
+        assert row.source.startswith(f"{row.document}, {row.clause}")
+        plain = row.limit()
+        assert type(plain) is Limit and (plain.comparison, plain.levels) == (
+            row.comparison,
+            row.levels,
+        )
+        edge = row.levels[-1]  # exactly on the last level's limit: that level is met
+        assert row.level_reached(edge) == plain.level_reached(edge) is not None
+        beyond = edge * 1.5 + 1.0 if row.comparison is Comparison.AT_MOST else edge - 1.0
+        assert row.level_reached(beyond) is None
