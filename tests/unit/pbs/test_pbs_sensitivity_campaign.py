@@ -86,3 +86,21 @@ def test_execute_batch_equals_single_runs() -> None:
     assert batch[0]["tail-swing:value"] == pytest.approx(single["tail-swing:value"], rel=1e-12)
     assert batch[0]["variant"] == "payload +10 %"
     assert batch[1]["status"] == "error" and "step must be a number" in batch[1]["error"]
+
+
+@pytest.mark.slow
+def test_local_pool_gives_the_serial_result(campaign, tmp_path) -> None:  # type: ignore[no-untyped-def]
+    """Chunks of the batched kind in a process pool: the same summary as the serial run."""
+    c, _, report, errors = campaign
+    pooled, pooled_errors = run_sensitivity(
+        c,
+        "ntc",
+        standards=STANDARDS,
+        out=tmp_path,
+        executor=Executor.LOCAL,
+        workers=2,
+        batch_size=2,
+        **STEPS,
+    )
+    assert pooled.to_dict() == report.to_dict()
+    assert list(pooled_errors) == list(errors)
