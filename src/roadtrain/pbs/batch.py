@@ -37,8 +37,10 @@ from __future__ import annotations
 import contextlib
 import ctypes
 import dataclasses
+import functools
 import glob
 import os
+import threading
 from collections.abc import Callable, Iterator, Sequence
 from typing import Any
 
@@ -65,6 +67,7 @@ _TURN_STANDARDS = frozenset(
 
 
 # --- BLAS threads ---------------------------------------------------------------------------
+@functools.cache
 def _openblas_handles() -> list[tuple[Any, Any]]:
     """(get, set) thread-count functions of the OpenBLAS builds numpy and scipy bundle."""
     import numpy
@@ -93,18 +96,34 @@ def _openblas_handles() -> list[tuple[Any, Any]]:
     return handles
 
 
+_BLAS_LOCK = threading.Lock()
+#: Blocks inside :func:`single_blas_thread` (over all threads) and the counts to restore.
+_BLAS_STATE: dict[str, Any] = {"depth": 0, "before": []}
+
+
 @contextlib.contextmanager
 def single_blas_thread() -> Iterator[None]:
-    """Run the block with one OpenBLAS thread (restored after; a no-op without OpenBLAS)."""
-    handles = _openblas_handles()
-    before = [int(get()) for get, _ in handles]
-    for _, put in handles:
-        put(1)
+    """Run the block with one OpenBLAS thread (a no-op without OpenBLAS).
+
+    The thread count is process-wide: nested blocks and blocks in several threads (a Dask
+    worker's threads) count their depth, so the first one in sets one thread and the last one
+    out restores the count found before.
+    """
+    with _BLAS_LOCK:
+        if _BLAS_STATE["depth"] == 0:
+            handles = _openblas_handles()
+            _BLAS_STATE["before"] = [(put, int(get())) for get, put in handles]
+            for _, put in handles:
+                put(1)
+        _BLAS_STATE["depth"] += 1
     try:
         yield
     finally:
-        for (_, put), n in zip(handles, before, strict=True):
-            put(max(1, n))
+        with _BLAS_LOCK:
+            _BLAS_STATE["depth"] -= 1
+            if _BLAS_STATE["depth"] == 0:
+                for put, n in _BLAS_STATE["before"]:
+                    put(max(1, n))
 
 
 # --- linearisation of a structure -----------------------------------------------------------

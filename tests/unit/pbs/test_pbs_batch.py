@@ -101,6 +101,25 @@ def test_single_blas_thread_restores() -> None:
     reference = np.linalg.svd(a, compute_uv=False)
     with single_blas_thread():
         assert all(int(get()) == 1 for get, _ in handles)
+        with single_blas_thread():  # nested (or another thread's block): still one thread
+            pass
+        assert all(int(get()) == 1 for get, _ in handles)
         inside = np.linalg.svd(a, compute_uv=False)
     assert [int(get()) for get, _ in handles] == before
     np.testing.assert_allclose(inside, reference, rtol=1e-12)
+
+
+def test_shared_models_give_every_standard_of_assess() -> None:
+    """A CoG-height variant shares the nominal's models and runs: every standard still equals
+    its own ``assess()`` (the shared parts read nothing the variant changes)."""
+    c = single_axle_semi()
+    higher = build_variant(c, "cog-height", 0.2).combination
+    batch = assess_batch([(c, 0.0), (higher, 0.0)], "ntc")
+    for combination, report in zip((c, higher), batch, strict=True):
+        ref = pbs.assess(combination, "ntc")
+        for got, want in zip(report, ref, strict=True):
+            assert (got.standard, got.status, got.level) == (want.standard, want.status, want.level)
+            if want.value is None:
+                assert got.value is None
+            else:
+                assert got.value == pytest.approx(want.value, rel=1e-9, abs=1e-12), want.standard
