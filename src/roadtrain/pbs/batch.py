@@ -6,13 +6,10 @@ numbers. :func:`assess_batch` gives exactly the results of :func:`roadtrain.pbs.
 variant (the same procedures run on the same models; acceptance test: a brute-force loop) and
 does once for all variants what :func:`~roadtrain.pbs.assess` does once per variant:
 
-* **Linearisation as one batch.** The lane change inverts the linearised model and the yaw
+* **Linearisation per structure.** The lane change inverts the linearised model and the yaw
   damping scales its pulse by the linear steady-state gain; :func:`~roadtrain.models.linearise`
-  differentiates the equations symbolically per combination. :class:`StructureLinearisation`
-  differentiates them once per structure with every real parameter (unit, axle and tyre
-  arrays, scalars) a symbolic *input*, and evaluates the Jacobians of all variants in one mapped
-  CasADi call (the "parameters at run time" of the issue "One bound System"): the same exact
-  Jacobians (test: equal to :func:`~roadtrain.models.linearise` to round-off).
+  builds its Jacobian graph once per model *structure* with the real parameters as run-time
+  inputs (:mod:`roadtrain.models.symbolic`), so every variant's linearisation is one evaluation.
 * **Shared runs.** Variants whose one-track and kinematic models are identical (e.g. the CoG
   height variants: the one-track model has no roll, CoG height only enters the static rollover
   threshold) and variants that differ only in the test speed share every manoeuvre run whose
@@ -44,19 +41,13 @@ import threading
 from collections.abc import Callable, Iterator, Sequence
 from typing import Any
 
-import numpy as np
-
-from roadtrain.models import LinearModel, OneTrackModel
-from roadtrain.models.linear import _equilibrium_inputs
-from roadtrain.models.one_track_equations import AXLE_OUT_SIZE, UNIT_OUT_SIZE
+from roadtrain.models.symbolic import structure_key
 from roadtrain.pbs.common import Scheme
-from roadtrain.pbs.conditions import LANE_CHANGE_SPEED, YAW_DAMPING_SPEED
 from roadtrain.pbs.context import Assessment
 from roadtrain.pbs.quasi_static import LowSpeedModel
-from roadtrain.tyre.laws import P_COMBINED_SLIP
 from roadtrain.vehicle import Combination
 
-__all__ = ["StructureLinearisation", "assess_batch", "single_blas_thread"]
+__all__ = ["assess_batch", "single_blas_thread"]
 
 #: Cache keys of an :class:`Assessment` that depend on the combination beyond its models.
 _OWN_KEYS = frozenset({"srt"})
@@ -126,140 +117,6 @@ def single_blas_thread() -> Iterator[None]:
                     put(max(1, n))
 
 
-# --- linearisation of a structure -----------------------------------------------------------
-def _structure_key(model: OneTrackModel) -> tuple[Any, ...]:
-    p = model.packed
-    arrays = p.arrays()
-    return (
-        type(model).__name__,
-        model.n_states,
-        model.n_inputs,
-        tuple(a.shape for a in arrays),
-        arrays[1].tobytes(),
-        arrays[3].tobytes(),
-        arrays[4][:, P_COMBINED_SLIP].tobytes(),
-    )
-
-
-def _real_arrays(model: OneTrackModel) -> tuple[np.ndarray, ...]:
-    unit_real, _, axle_real, _, tyre, scalars = model.packed.arrays()
-    return unit_real, axle_real, tyre, scalars
-
-
-class StructureLinearisation:
-    """Exact Jacobians of one model structure, with the real parameters as run-time inputs.
-
-    The structure is what the equations branch on (unit and axle integer arrays, the tyre law's
-    combined-slip code, the array shapes); every real parameter is a symbolic input of one
-    CasADi function, so :meth:`linearise_many` linearises any number of variants of the
-    structure in one mapped call. The result equals :func:`roadtrain.models.linearise` (same
-    equations, same algorithmic differentiation, same equilibrium inputs).
-
-    Parameters
-    ----------
-    model
-        A one-track model of the structure.
-    """
-
-    def __init__(self, model: OneTrackModel) -> None:
-        import casadi as ca
-
-        from roadtrain.backends import to_casadi
-
-        self.key = _structure_key(model)
-        self._n = model.n_units
-        self._nq = model.nq
-        unit_real, unit_int, axle_real, axle_int, tyre, scalars = model.packed.arrays()
-        symbols = []
-
-        def symbolic(name: str, values: np.ndarray, numeric_columns: Sequence[int] = ()) -> Any:
-            sym = ca.SX.sym(name, values.size)
-            symbols.append(sym)
-            flat = np.empty(values.size, dtype=object)
-            for i in range(values.size):
-                flat[i] = sym[i]
-            out = flat.reshape(values.shape)
-            for column in numeric_columns:  # branched on: structure, kept numeric
-                out[:, column] = values[:, column]
-            return out
-
-        s_unit = symbolic("unit_real", unit_real)
-        s_axle = symbolic("axle_real", axle_real)
-        s_tyre = symbolic("tyre_params", tyre, (P_COMBINED_SLIP,))
-        s_scalars = symbolic("scalars", scalars)
-        x = ca.SX.sym("x", model.n_states)
-        u = ca.SX.sym("u", model.n_inputs)
-        unit_out = ca.SX.zeros(self._n, UNIT_OUT_SIZE)
-        axle_out = ca.SX.zeros(model.packed.n_axles, AXLE_OUT_SIZE)
-        dx = to_casadi(model.equations)(
-            x, u, s_unit, unit_int, s_axle, axle_int, s_tyre, s_scalars, unit_out, axle_out
-        )
-        y = ca.vertcat(unit_out[:, 2], unit_out[:, 7], x[3 : 3 + self._n - 1])
-        params = ca.vertcat(*symbols)
-        self._function = ca.Function(
-            "structure_linearisation",
-            [x, u, params],
-            [ca.jacobian(dx, x), ca.jacobian(dx, u), ca.jacobian(y, x), ca.jacobian(y, u)],
-        )
-        self._names = (model.state_names, model.input_names, model.packed.n_steer)
-
-    def linearise_many(
-        self, models: Sequence[OneTrackModel], speeds: Sequence[float]
-    ) -> list[LinearModel]:
-        """Linear models of ``models[k]`` at ``speeds[k]`` [m/s], in one mapped evaluation.
-
-        Raises
-        ------
-        RoadtrainValidationError
-            If a model is not of this structure.
-        """
-        from roadtrain.errors import RoadtrainValidationError
-
-        for m in models:
-            if _structure_key(m) != self.key:
-                raise RoadtrainValidationError(
-                    "models", m.combination.name, "is not of the structure linearised"
-                )
-        if not models:
-            return []
-        xs = np.column_stack([m.initial_state(v) for m, v in zip(models, speeds, strict=True)])
-        us = np.column_stack(
-            [_equilibrium_inputs(m, v) for m, v in zip(models, speeds, strict=True)]
-        )
-        ps = np.column_stack([np.concatenate([a.ravel() for a in _real_arrays(m)]) for m in models])
-        mapped = self._function.map(len(models))
-        a_all, b_all, c_all, d_all = (np.asarray(m) for m in mapped(xs, us, ps))
-        state_names, input_names, n_steer = self._names
-        nx, nu = len(state_names), len(input_names)
-        keep = [k for k in range(nx) if k not in (0, self._nq)]
-        steer = list(range(n_steer))
-        n = self._n
-        outputs = tuple(
-            [f"yaw_rate_{i}" for i in range(n)]
-            + [f"ay_{i}" for i in range(n)]
-            + [f"articulation_{i}" for i in range(n - 1)]
-        )
-        out = []
-        for k, v in enumerate(speeds):
-            a = a_all[:, k * nx : (k + 1) * nx]
-            b = b_all[:, k * nu : (k + 1) * nu]
-            c = c_all[:, k * nx : (k + 1) * nx]
-            d = d_all[:, k * nu : (k + 1) * nu]
-            out.append(
-                LinearModel(
-                    a=a[np.ix_(keep, keep)],
-                    b=b[np.ix_(keep, steer)],
-                    c=c[:, keep],
-                    d=d[:, steer],
-                    state_names=tuple(state_names[i] for i in keep),
-                    input_names=tuple(input_names[i] for i in steer),
-                    output_names=outputs,
-                    speed=float(v),
-                )
-            )
-        return out
-
-
 # --- shared runs --------------------------------------------------------------------------
 class _SharedCache(dict[Any, Any]):
     """An assessment's cache: model-only entries in a dict shared by the contexts of identical
@@ -304,15 +161,6 @@ def _rollover_key(c: Combination) -> Combination:
         )
         units.append(dataclasses.replace(u, axles=axles))
     return dataclasses.replace(c, units=tuple(units), name="")
-
-
-def _high_speeds(ctx: Assessment) -> list[float]:
-    if ctx.speed:
-        return [ctx.speed]
-    return [
-        LANE_CHANGE_SPEED[ctx.scheme] + ctx.speed_offset,
-        YAW_DAMPING_SPEED[ctx.scheme] + ctx.speed_offset,
-    ]
 
 
 def assess_batch(
@@ -364,7 +212,6 @@ def assess_batch(
         ctx._cache = _SharedCache(shared, own)
     chosen = [s for s in STANDARDS if standards is None or s.info.standard in standards]
     with single_blas_thread():
-        _prefill_linear(contexts)
         ids = {s.info.standard for s in chosen}
         if ids & _TURN_STANDARDS and LowSpeedModel(low_speed_model) is LowSpeedModel.TYRE:
             _prefill_turns([leader for leader, _ in groups.values()])
@@ -379,36 +226,16 @@ def assess_batch(
     return reports
 
 
-def _prefill_linear(contexts: Sequence[Assessment]) -> None:
-    """Linearise every (distinct model, test speed) of ``contexts`` by structure, in batches."""
-    by_structure: dict[tuple[Any, ...], list[tuple[Assessment, float]]] = {}
-    seen: set[tuple[int, float]] = set()
-    for ctx in contexts:
-        model = ctx.one_track
-        for v in _high_speeds(ctx):
-            tag = (id(model), round(v, 9))
-            if tag in seen or ("linear", round(v, 9)) in ctx._cache:
-                continue
-            seen.add(tag)
-            by_structure.setdefault(_structure_key(model), []).append((ctx, v))
-    for pending in by_structure.values():
-        lin = StructureLinearisation(pending[0][0].one_track)
-        models = [ctx.one_track for ctx, _ in pending]
-        speeds = [v for _, v in pending]
-        for (ctx, v), linear in zip(pending, lin.linearise_many(models, speeds), strict=True):
-            ctx._cache[("linear", round(v, 9))] = linear
-
-
 def _prefill_turns(contexts: Sequence[Assessment]) -> None:
     """March the low-speed turn of every context (distinct models) by structure, in batches; a
     member that fails is left to its standard, which then reports the same failure."""
     from roadtrain.pbs.low_speed_turn import LowSpeedTurn, run_low_speed_turns_tyre
 
     turn = LowSpeedTurn(model=LowSpeedModel.TYRE)
-    by_structure: dict[tuple[Any, ...], list[Assessment]] = {}
+    by_structure: dict[str, list[Assessment]] = {}
     for ctx in contexts:
         if ("low-speed-turn", turn) not in ctx._cache:
-            by_structure.setdefault(_structure_key(ctx.one_track), []).append(ctx)
+            by_structure.setdefault(structure_key(ctx.one_track.packed.arrays()), []).append(ctx)
     for members in by_structure.values():
         runs = run_low_speed_turns_tyre([ctx.one_track for ctx in members], turn)
         for ctx, run in zip(members, runs, strict=True):

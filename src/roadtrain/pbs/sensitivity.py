@@ -15,9 +15,9 @@ nominal and the **worst** level and value and the parameter variation that sets 
 failed or not-completed standard is worse than any level, then the higher level, then the value
 further on the failing side of the limit).
 
-Runs: all variants are assessed as one batch (:func:`roadtrain.pbs.batch.assess_batch`: one
-linearisation call per structure for every variant and speed, runs shared between variants of
-identical models, one BLAS thread); a test checks that the worst case reported equals a
+Runs: all variants are assessed as one batch (:func:`roadtrain.pbs.batch.assess_batch`: the
+low-speed turns of all variants marched in lock-step, runs shared between variants of identical
+models, one BLAS thread); a test checks that the worst case reported equals a
 brute-force loop over :func:`roadtrain.pbs.assess` for the same variants. Through the campaign
 layer (:func:`roadtrain.campaign.sensitivity.run_sensitivity`, used by ``roadtrain pbs
 --sensitivity``) the same batch is split into runs that resume and record failures; a variant is

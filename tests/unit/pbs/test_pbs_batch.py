@@ -1,6 +1,6 @@
-"""The batch machinery of the sensitivity test is exact: the parameterised linearisation equals
-:func:`roadtrain.models.linearise`, the lock-step march equals single marches, the lane change's
-intermediate path equals the channel it replaces, and a batch equals ``assess()`` per variant."""
+"""The batch machinery of the sensitivity test is exact: the lock-step march equals single
+marches, the lane change's intermediate path equals the channel it replaces, and a batch equals
+``assess()`` per variant."""
 
 from __future__ import annotations
 
@@ -8,9 +8,9 @@ import numpy as np
 import pytest
 
 from roadtrain import pbs
-from roadtrain.models import OneTrackModel, linearise
+from roadtrain.models import OneTrackModel
 from roadtrain.parameter_sets import load_combination
-from roadtrain.pbs.batch import StructureLinearisation, assess_batch, single_blas_thread
+from roadtrain.pbs.batch import assess_batch, single_blas_thread
 from roadtrain.pbs.lane_change import first_axle_path
 from roadtrain.pbs.low_speed_turn import (
     LowSpeedTurn,
@@ -30,19 +30,6 @@ def _variants():  # type: ignore[no-untyped-def]
         build_variant(c, "cornering-stiffness", -0.1).combination,
         build_variant(c, "coupling-position", 0.1, 1).combination,
     ]
-
-
-def test_parameterised_linearisation_equals_linearise() -> None:
-    c, varied = _variants()
-    models = [OneTrackModel(x) for x in (c, *varied)]
-    speeds = [22.0, 25.0, 27.8, 30.0]
-    batch = StructureLinearisation(models[0]).linearise_many(models, speeds)
-    for model, v, lin in zip(models, speeds, batch, strict=True):
-        ref = linearise(model, v)
-        assert lin.state_names == ref.state_names and lin.output_names == ref.output_names
-        for name in "abcd":
-            got, want = getattr(lin, name), getattr(ref, name)
-            assert np.max(np.abs(got - want)) <= 1e-12 * max(np.max(np.abs(want)), 1.0), name
 
 
 def test_lock_step_march_equals_single_marches() -> None:
