@@ -1,13 +1,15 @@
 """``roadtrain pbs``: assess a combination against the performance-based standards.
 
-Parses the arguments, calls :func:`roadtrain.pbs.assess`, prints the table and writes the
-report (:mod:`roadtrain.viz.pbs_report`). No logic lives here.
+Parses the arguments, calls :func:`roadtrain.pbs.assess` (and with ``--sensitivity`` the
+sensitivity campaign, :func:`roadtrain.campaign.sensitivity.run_sensitivity`), prints the tables
+and writes the certificate (:mod:`roadtrain.viz.pbs_report`). No logic lives here.
 """
 
 from __future__ import annotations
 
 import enum
 from pathlib import Path
+from typing import Any
 
 import typer
 from rich.progress import Progress
@@ -43,11 +45,16 @@ def pbs_command(
         help="Parameter sensitivity test (NTC Rules clauses 11-15): payload, CoG height, tyre "
         "cornering stiffness, coupling positions, test speed; worst level per standard.",
     ),
+    workers: int | None = typer.Option(
+        None,
+        help="Processes of the sensitivity campaign (default: one per CPU; 1 runs in this "
+        "process).",
+    ),
     out: Path = typer.Option(Path("pbs_out"), help="Output folder (report.html, results.json)."),
 ) -> None:
     """Assess a combination against every PBS characteristic; print a table, write a report."""
     from roadtrain import pbs
-    from roadtrain.errors import RoadtrainError
+    from roadtrain.errors import RoadtrainError, RoadtrainValidationError
     from roadtrain.parameter_sets import load_combination
     from roadtrain.viz.pbs_report import write_report
 
@@ -58,9 +65,8 @@ def pbs_command(
         vehicle = load_combination(combination)
     except RoadtrainError as exc:
         fail(exc)
-    if sensitivity:
-        _sensitivity(vehicle, scheme.value, out)
-        return
+    if workers is not None and workers < 1:
+        fail(RoadtrainValidationError("--workers", workers, "must be >= 1"))
     with Progress(console=console, transient=True) as progress:
         task = progress.add_task("assessing", total=len(pbs.STANDARDS))
 
@@ -94,8 +100,9 @@ def pbs_command(
         f"network level reached: {network if network is not None else 'none'} "
         f"({safe(report.network_level_note)})"
     )
+    varied = _sensitivity(vehicle, scheme.value, out, workers) if sensitivity else None
     try:
-        files = write_report(report, out)
+        files = write_report(report, out, sensitivity=varied)
     except RoadtrainError as exc:
         fail(exc)
     console.print(
@@ -103,15 +110,29 @@ def pbs_command(
     )
 
 
-def _sensitivity(vehicle: object, scheme: str, out: Path) -> None:
-    """Run the sensitivity test, print the worst level per standard and write the JSON."""
+def _sensitivity(vehicle: object, scheme: str, out: Path, workers: int | None) -> Any:
+    """Run the sensitivity test as a campaign, print the worst level per standard, write JSON;
+    returns the :class:`~roadtrain.pbs.sensitivity.SensitivityReport` (for the report)."""
     import json
 
+    from roadtrain.campaign.runner import Executor
+    from roadtrain.campaign.sensitivity import run_sensitivity
     from roadtrain.files import write_text_atomic
-    from roadtrain.pbs.sensitivity import sensitivity
 
-    with console.status("sensitivity test (every variant assessed)"):
-        report = sensitivity(vehicle, scheme)  # type: ignore[arg-type]
+    with Progress(console=console, transient=True) as bar:
+        task = bar.add_task("sensitivity variants", total=None)
+
+        def step(p: object) -> None:
+            bar.update(task, completed=p.done, total=p.total)  # type: ignore[attr-defined]
+
+        report, errors = run_sensitivity(
+            vehicle,  # type: ignore[arg-type]
+            scheme,
+            out=out / "sensitivity",
+            executor=Executor.SERIAL if workers == 1 else Executor.LOCAL,
+            workers=workers,
+            progress=step,
+        )
     table = Table(
         "characteristic",
         "nominal",
@@ -131,7 +152,10 @@ def _sensitivity(vehicle: object, scheme: str, out: Path) -> None:
             safe(s.worst_variant),
         )
     console.print(table)
-    out.mkdir(parents=True, exist_ok=True)
+    for code, error in errors.items():
+        console.print(f"[red]variant {safe(code)} not assessed:[/] {safe(error)}")
     path = out / "sensitivity.json"
-    write_text_atomic(path, json.dumps(report.to_dict(), indent=1))
-    console.print(f"wrote {safe(path)}")
+    summary = {**report.to_dict(), "failed_variants": errors}
+    write_text_atomic(path, json.dumps(summary, indent=1))
+    console.print(f"wrote {safe(path)} (campaign folder {safe(out / 'sensitivity')})")
+    return report
