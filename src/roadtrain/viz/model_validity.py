@@ -7,6 +7,7 @@ from pathlib import Path
 import numpy as np
 
 from roadtrain.campaign.model_validity import MANOEUVRES, METRICS, ValidityResult
+from roadtrain.errors import require_extra
 from roadtrain.files import save_figure_atomic
 
 __all__ = ["plot"]
@@ -14,6 +15,7 @@ __all__ = ["plot"]
 
 def plot(result: ValidityResult, path: Path) -> None:
     """Heat maps of the one-track model's error (matplotlib, no pyplot), 5 % and 10 % contours."""
+    require_extra("matplotlib", "plots", "the model-validity heat maps")
     from matplotlib.figure import Figure  # no pyplot: the caller's backend is left alone
 
     fig = Figure(figsize=(13, 7.5))

@@ -7,6 +7,7 @@ from pathlib import Path
 
 import numpy as np
 
+from roadtrain.errors import require_extra
 from roadtrain.files import save_figure_atomic
 from roadtrain.ocp.gg import GgDiagram
 
@@ -16,14 +17,13 @@ __all__ = ["plot_gg"]
 def plot_gg(diagrams: Sequence[GgDiagram], path: Path, *, title: str = "") -> Path:
     """One G-g panel per diagram (lateral on x, longitudinal on y, thesis fig. 5.2 layout) with
     its convex hull and roundness (hull over bounding-box area)."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    require_extra("matplotlib", "plots", "the G-g figure")
+    from matplotlib.figure import Figure  # no pyplot: the caller's backend is left alone
     from scipy.spatial import ConvexHull, QhullError
 
     n = len(diagrams)
-    fig, axes = plt.subplots(1, n, figsize=(3.6 * n, 3.8), sharex=True, sharey=True, squeeze=False)
+    fig = Figure(figsize=(3.6 * n, 3.8))
+    axes = fig.subplots(1, n, sharex=True, sharey=True, squeeze=False)
     for ax, d in zip(axes[0], diagrams, strict=True):
         ax.plot(d.ay, d.ax, ".-", ms=3, lw=0.8)
         pts = np.column_stack((d.ay, d.ax))
@@ -43,5 +43,4 @@ def plot_gg(diagrams: Sequence[GgDiagram], path: Path, *, title: str = "") -> Pa
         fig.suptitle(title, fontsize=10)
     fig.tight_layout()
     out = save_figure_atomic(fig, path, dpi=120)
-    plt.close(fig)
     return out

@@ -8,22 +8,23 @@ from typing import Any
 
 import numpy as np
 
+from roadtrain.errors import require_extra
+
 __all__ = ["animate_drive"]
 
 
 def animate_drive(result: Any, samples: Any, path: Path, *, every: int = 2, fps: int = 10) -> Path:
     """Write an animation of ``result`` (:class:`roadtrain.tsp.loop.DriveResult`) on the road
     ``samples`` (:class:`roadtrain.driver.RoadSamples`) to ``path`` (.gif)."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    require_extra("matplotlib", "plots", "the drive animation (--animate)")
     from matplotlib.animation import FuncAnimation, PillowWriter
+    from matplotlib.figure import Figure  # no pyplot: the caller's backend is left alone
     from matplotlib.patches import Polygon
 
     from roadtrain.geometry import corners_of_boxes
 
-    fig, ax = plt.subplots(figsize=(10, 3))
+    fig = Figure(figsize=(10, 3))
+    ax = fig.subplots()
     h = samples.heading
     right = samples.centre[0] - 0.5 * samples.width[0]
     left = samples.centre[-1] + 0.5 * samples.width[-1]
@@ -60,5 +61,4 @@ def animate_drive(result: Any, samples: Any, path: Path, *, every: int = 2, fps:
     anim = FuncAnimation(fig, draw, frames=frames, blit=False)
     path = Path(path)
     anim.save(path, writer=PillowWriter(fps=fps))
-    plt.close(fig)
     return path
