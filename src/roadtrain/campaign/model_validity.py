@@ -22,6 +22,7 @@ The figures quoted in docs/model_validity.md come from this command.
 from __future__ import annotations
 
 import time
+from collections.abc import Mapping
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 
@@ -140,7 +141,7 @@ def study_combination() -> Combination:
     return replace(base, units=units)
 
 
-def _offtracking(ch: dict[str, np.ndarray], last: str) -> float:
+def _offtracking(ch: Mapping[str, np.ndarray], last: str) -> float:
     """Peak lateral offset of the last axle from the steer axle's path [m]."""
     x0, y0 = ch["axle_x_0_0"], ch["axle_y_0_0"]
     x1, y1 = ch[f"axle_x_{last}"], ch[f"axle_y_{last}"]
@@ -148,7 +149,7 @@ def _offtracking(ch: dict[str, np.ndarray], last: str) -> float:
     return float(np.max(np.abs(y1[ok] - np.interp(x1[ok], x0, y0))))
 
 
-def _peaks(ch: dict[str, np.ndarray], n_units: int, last_axle: str) -> dict[str, float]:
+def _peaks(ch: Mapping[str, np.ndarray], n_units: int, last_axle: str) -> dict[str, float]:
     last = n_units - 1
     articulation = max(np.nanmax(np.abs(ch[f"articulation_{i}"])) for i in range(n_units - 1))
     return {
@@ -260,7 +261,7 @@ def run_study(
     )
 
 
-def _side_lifted(ch: dict[str, np.ndarray], runner: _Runner) -> bool:
+def _side_lifted(ch: Mapping[str, np.ndarray], runner: _Runner) -> bool:
     """All non-steered wheels of one side of some roll-coupled group lifted at some instant."""
     model = runner.models["two_track"]
     assert isinstance(model, TwoTrackModel)

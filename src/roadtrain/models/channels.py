@@ -16,7 +16,9 @@ A model with an ``extra_channels(xs, us)`` method (the two-track model,
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
+import functools
+from collections.abc import Callable, Iterator, Mapping
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -33,7 +35,14 @@ from roadtrain.models.one_track_equations import AXLE_OUT_SIZE, UNIT_OUT_SIZE, u
 if TYPE_CHECKING:
     from roadtrain.models.system import VehicleModel
 
-__all__ = ["build_channels", "instant_outputs", "CORNERS", "UNIT_OUT_SIZE", "AXLE_OUT_SIZE"]
+__all__ = [
+    "Channels",
+    "build_channels",
+    "instant_outputs",
+    "CORNERS",
+    "UNIT_OUT_SIZE",
+    "AXLE_OUT_SIZE",
+]
 
 CORNERS = ("fl", "fr", "rl", "rr")
 
@@ -55,6 +64,59 @@ def instant_outputs(
     return units[None], axles[None], np.asarray(poses)[None]
 
 
+class Channels(Mapping[str, np.ndarray]):
+    """The channels of one run as a read-only mapping, each computed on first access.
+
+    The names (and so ``len``, iteration and ``in``) are known at once; the values of a group
+    (a unit's pose, an axle's position, a unit's box corners, ...) are computed from the recorded
+    arrays when one of them is first read, then kept. Most channels are views of the recorded
+    buffers; the positions of axles and body corners need trigonometry over the run. Pickled as
+    a plain ``dict`` of every channel.
+    """
+
+    __slots__ = ("_groups", "_values", "_raw")
+
+    def __init__(
+        self,
+        groups: dict[str, Callable[[], dict[str, np.ndarray]]],
+        raw: tuple[np.ndarray, ...] = (),
+    ) -> None:
+        self._groups = groups
+        self._values: dict[str, np.ndarray] = {}
+        self._raw = raw
+
+    def __getitem__(self, name: str) -> np.ndarray:
+        value = self._values.get(name)
+        if value is None:
+            group = self._groups[name]  # KeyError for an unknown name, as a dict
+            self._values.update(group())
+            value = self._values[name]
+        return value
+
+    def __iter__(self) -> Iterator[str]:
+        return iter(self._groups)
+
+    def __len__(self) -> int:
+        return len(self._groups)
+
+    def __contains__(self, name: object) -> bool:
+        return name in self._groups
+
+    def __repr__(self) -> str:
+        return f"Channels({len(self)} channels: {list(self._groups)[:6]}...)"
+
+    def __reduce__(self) -> tuple[Any, ...]:
+        return (dict, (dict(self.items()),))
+
+    def raw_finite(self) -> bool | None:
+        """Whether every recorded array the channels are computed from is finite (then every
+        channel is: they are finite functions of them); ``None`` if the mapping does not know
+        (extra model channels computed otherwise)."""
+        if not self._raw:
+            return None
+        return all(bool(np.isfinite(a).all()) for a in self._raw)
+
+
 def build_channels(
     model: VehicleModel,
     time: np.ndarray,
@@ -63,8 +125,8 @@ def build_channels(
     unit_out: np.ndarray,
     axle_out: np.ndarray,
     poses: np.ndarray,
-) -> tuple[dict[str, np.ndarray], dict[str, str]]:
-    """All channels of ``model`` from a recorded run.
+) -> tuple[Channels, dict[str, str]]:
+    """All channels of ``model`` from a recorded run (computed on first access, :class:`Channels`).
 
     Parameters
     ----------
@@ -83,71 +145,118 @@ def build_channels(
     """
     p = model.packed
     xs = np.asarray(xs, dtype=float)
-    channels: dict[str, np.ndarray] = {"time": np.asarray(time, dtype=float)}
-    units: dict[str, str] = {"time": "s"}
+    time = np.asarray(time, dtype=float)
+    groups: dict[str, Callable[[], dict[str, np.ndarray]]] = {}
+    units: dict[str, str] = {}
 
-    def put(name: str, values: np.ndarray, unit: str) -> None:
-        channels[name] = values
-        units[name] = unit
+    def declare(names: list[tuple[str, str]], group: Callable[[], dict[str, np.ndarray]]) -> None:
+        for name, unit in names:
+            groups[name] = group
+            units[name] = unit
+
+    def views(pairs: dict[str, tuple[np.ndarray, str]]) -> None:
+        # views of the recorded buffers: one group each (taking a view costs next to nothing)
+        for name, (values, unit) in pairs.items():
+            groups[name] = functools.partial(_single, name, values)
+            units[name] = unit
 
     n = p.n_units
     nq = n + 2
     kinematic = not model.capabilities.longitudinal_forces
+    declared: dict[str, tuple[np.ndarray, str]] = {"time": (time, "s")}
     for i in range(n):
-        put(f"x_{i}", poses[:, i, 0], "m")
-        put(f"y_{i}", poses[:, i, 1], "m")
-        put(f"yaw_{i}", poses[:, i, 2], "rad")
+        declared[f"x_{i}"] = (poses[:, i, 0], "m")
+        declared[f"y_{i}"] = (poses[:, i, 1], "m")
+        declared[f"yaw_{i}"] = (poses[:, i, 2], "rad")
     if not kinematic:
         for i in range(n):
-            for col, name, unit in (
-                (0, "vx", "m/s"),
-                (1, "vy", "m/s"),
-                (2, "yaw_rate", "rad/s"),
-                (6, "ax", "m/s^2"),
-                (7, "ay", "m/s^2"),
-                (5, "yaw_acc", "rad/s^2"),
-            ):
-                put(f"{name}_{i}", unit_out[:, i, col], unit)
+            for col, name, unit in _UNIT_COLUMNS:
+                declared[f"{name}_{i}"] = (unit_out[:, i, col], unit)
     for i in range(n - 1):
-        put(f"articulation_{i}", xs[:, 3 + i], "rad")
+        declared[f"articulation_{i}"] = (xs[:, 3 + i], "rad")
         if not kinematic:
-            put(f"articulation_rate_{i}", xs[:, nq + 3 + i], "rad/s")
+            declared[f"articulation_rate_{i}"] = (xs[:, nq + 3 + i], "rad/s")
+    views(declared)
     counters = [0] * n
     for k in range(p.n_axles):
         i = int(p.axle_int[k, AI_UNIT])
         j = counters[i]
         counters[i] += 1
-        lx = p.axle_real[k, A_X]
-        psi = poses[:, i, 2]
-        put(f"axle_x_{i}_{j}", poses[:, i, 0] + lx * np.cos(psi), "m")
-        put(f"axle_y_{i}_{j}", poses[:, i, 1] + lx * np.sin(psi), "m")
-        if not kinematic:
-            for col, name, unit in (
-                (0, "slip", "-"),
-                (1, "fx", "N"),
-                (2, "fy", "N"),
-                (3, "fz", "N"),
-                (4, "steer", "rad"),
-            ):
-                put(f"{name}_{i}_{j}", axle_out[:, k, col], unit)
-    for i in range(n):
-        psi = poses[:, i, 2]
-        c, s = np.cos(psi), np.sin(psi)
-        front, rear, half = (
-            p.unit_real[i, U_BODY_FRONT],
-            p.unit_real[i, U_BODY_REAR],
-            p.unit_real[i, U_HALF_WIDTH],
+        declare(
+            [(f"axle_x_{i}_{j}", "m"), (f"axle_y_{i}_{j}", "m")],
+            functools.partial(_axle_position, poses, i, j, float(p.axle_real[k, A_X])),
         )
-        for corner, (bx, by) in zip(
-            CORNERS, ((front, half), (front, -half), (rear, half), (rear, -half)), strict=True
-        ):
-            put(f"corner_x_{i}_{corner}", poses[:, i, 0] + bx * c - by * s, "m")
-            put(f"corner_y_{i}_{corner}", poses[:, i, 1] + bx * s + by * c, "m")
-    for j, name in enumerate(model.input_names):
-        put(f"input_{name}", us[:, j], "rad" if name.startswith("steer") else "-")
+        if not kinematic:
+            views(
+                {
+                    f"{name}_{i}_{j}": (axle_out[:, k, col], unit)
+                    for col, name, unit in _AXLE_COLUMNS
+                }
+            )
+    for i in range(n):
+        box = (
+            float(p.unit_real[i, U_BODY_FRONT]),
+            float(p.unit_real[i, U_BODY_REAR]),
+            float(p.unit_real[i, U_HALF_WIDTH]),
+        )
+        declare(
+            [(f"corner_{axis}_{i}_{corner}", "m") for corner in CORNERS for axis in "xy"],
+            functools.partial(_corners, poses, i, box),
+        )
+    views(
+        {
+            f"input_{name}": (us[:, j], "rad" if name.startswith("steer") else "-")
+            for j, name in enumerate(model.input_names)
+        }
+    )
     # model-specific channels (the two-track model's wheel loads, roll angles, LTR, ...)
+    raw: tuple[np.ndarray, ...] = (time, xs, us, unit_out, axle_out, poses)
     extra = getattr(model, "extra_channels", None)
     if extra is not None:
-        for name, (values, unit) in extra(xs, us).items():
-            put(name, values, unit)
-    return channels, units
+        raw = ()
+        views(dict(extra(xs, us)))
+    return Channels(groups, raw), units
+
+
+_UNIT_COLUMNS = (
+    (0, "vx", "m/s"),
+    (1, "vy", "m/s"),
+    (2, "yaw_rate", "rad/s"),
+    (6, "ax", "m/s^2"),
+    (7, "ay", "m/s^2"),
+    (5, "yaw_acc", "rad/s^2"),
+)
+_AXLE_COLUMNS = (
+    (0, "slip", "-"),
+    (1, "fx", "N"),
+    (2, "fy", "N"),
+    (3, "fz", "N"),
+    (4, "steer", "rad"),
+)
+
+
+def _single(name: str, values: np.ndarray) -> dict[str, np.ndarray]:
+    return {name: values}
+
+
+def _axle_position(poses: np.ndarray, i: int, j: int, lx: float) -> dict[str, np.ndarray]:
+    """Axle centre ``(x, y)`` [m] of axle ``j`` of unit ``i``, ``lx`` [m] ahead of its CoG."""
+    psi = poses[:, i, 2]
+    return {
+        f"axle_x_{i}_{j}": poses[:, i, 0] + lx * np.cos(psi),
+        f"axle_y_{i}_{j}": poses[:, i, 1] + lx * np.sin(psi),
+    }
+
+
+def _corners(poses: np.ndarray, i: int, box: tuple[float, float, float]) -> dict[str, np.ndarray]:
+    """Body box corners of unit ``i`` [m] (``box``: front, rear, half width from the CoG)."""
+    front, rear, half = box
+    psi = poses[:, i, 2]
+    c, s = np.cos(psi), np.sin(psi)
+    out: dict[str, np.ndarray] = {}
+    for corner, (bx, by) in zip(
+        CORNERS, ((front, half), (front, -half), (rear, half), (rear, -half)), strict=True
+    ):
+        out[f"corner_x_{i}_{corner}"] = poses[:, i, 0] + bx * c - by * s
+        out[f"corner_y_{i}_{corner}"] = poses[:, i, 1] + bx * s + by * c
+    return out

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
@@ -26,7 +27,9 @@ class SimulationResult:
     time
         Sample times [s].
     channels
-        Arrays by channel name (see :mod:`roadtrain.models.channels` for the names).
+        Arrays by channel name (see :mod:`roadtrain.models.channels` for the names); a
+        simulation's channels are computed on first access
+        (:class:`~roadtrain.models.channels.Channels`).
     units
         SI unit of every channel.
     states, inputs
@@ -43,7 +46,7 @@ class SimulationResult:
     """
 
     time: np.ndarray
-    channels: dict[str, np.ndarray]
+    channels: Mapping[str, np.ndarray]
     units: dict[str, str]
     states: np.ndarray
     inputs: np.ndarray

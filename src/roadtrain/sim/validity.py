@@ -31,6 +31,7 @@ from __future__ import annotations
 import functools
 import math
 from collections.abc import Mapping
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
@@ -201,6 +202,53 @@ def check_states(model: Any, xs: np.ndarray) -> list[str]:
     return out
 
 
+@dataclass(frozen=True, slots=True)
+class _Axle:
+    """What the tyre guard needs of one axle (unit ``unit``, axle ``index`` within it)."""
+
+    unit: int
+    index: int
+    tyre: Any
+    saturates: bool
+    friction: float
+
+
+@dataclass(frozen=True, slots=True)
+class _Static:
+    """The per-combination data of the guards (computed once per combination object)."""
+
+    axles: tuple[_Axle, ...]
+    masses: tuple[float, ...]
+    friction: float
+    limits: tuple[float, ...]
+
+
+_STATIC: dict[int, tuple[Combination, _Static]] = {}
+
+
+def _static(combination: Combination) -> _Static:
+    """The guards' data of ``combination``, cached by identity (hashing a combination costs
+    more than the guards themselves)."""
+    entry = _STATIC.get(id(combination))
+    if entry is not None and entry[0] is combination:
+        return entry[1]
+    axles = tuple(
+        _Axle(i, k, axle.tyre, _saturates(axle.tyre), _friction(axle.tyre))
+        for i, unit in enumerate(combination.units)
+        for k, axle in enumerate(unit.axles)
+    )
+    static = _Static(
+        axles=axles,
+        masses=tuple(float(unit.mass) for unit in combination.units),
+        friction=max(axle.friction for axle in axles),
+        limits=jackknife_limit(combination),
+    )
+    if len(_STATIC) >= 256:
+        _STATIC.pop(next(iter(_STATIC)))
+    _STATIC[id(combination)] = (combination, static)
+    return static
+
+
 def check_channels(model: Any, channels: Mapping[str, np.ndarray], completed: bool) -> list[str]:
     """Every validity range the run left, as messages (empty: inside the model's range).
 
@@ -209,19 +257,25 @@ def check_channels(model: Any, channels: Mapping[str, np.ndarray], completed: bo
     model
         The model that produced the run (its ``combination``, ``n_units``, ``name``).
     channels
-        The run's channels (:mod:`roadtrain.models.channels` names).
+        The run's channels (:mod:`roadtrain.models.channels` names). A
+        :class:`~roadtrain.models.channels.Channels` mapping is judged from the arrays it is
+        built from where that suffices (finiteness), so only the channels a guard reads are
+        computed.
     completed
         Whether the run completed; a diverged run is judged on its finite samples and also
         reported for the non-finite ones elsewhere (its ``message``).
     """
     out: list[str] = []
     combination: Combination = model.combination
+    static = _static(combination)
     if completed:
-        bad = sorted(k for k, v in channels.items() if not np.all(np.isfinite(v)))
-        if bad:
-            out.append(f"non-finite values in channels {bad[:5]}")
+        raw_finite = getattr(channels, "raw_finite", None)
+        if raw_finite is None or raw_finite() is not True:
+            bad = sorted(k for k, v in channels.items() if not np.all(np.isfinite(v)))
+            if bad:
+                out.append(f"non-finite values in channels {bad[:5]}")
     # articulation and reversing
-    for i, limit in enumerate(jackknife_limit(combination)):
+    for i, limit in enumerate(static.limits):
         key = f"articulation_{i}"
         if key in channels and _max_abs(channels[key]) > limit:
             out.append(
@@ -236,54 +290,53 @@ def check_channels(model: Any, channels: Mapping[str, np.ndarray], completed: bo
                 f"reversing (forward speed {float(np.min(vx)):.3g} m/s): the {model.name} model "
                 "does not support it"
             )
-    out.extend(_tyre_violations(combination, channels))
-    out.extend(_friction_violation(combination, channels))
+    out.extend(_tyre_violations(static, channels))
+    out.extend(_friction_violation(static, channels))
     return out
 
 
-def _tyre_violations(combination: Combination, channels: Mapping[str, np.ndarray]) -> list[str]:
+def _rows(channels: Mapping[str, np.ndarray], names: list[str]) -> np.ndarray:
+    """The named channels stacked as rows ``(len(names), n_samples)``."""
+    return np.stack([np.asarray(channels[name], dtype=float) for name in names])
+
+
+def _tyre_violations(static: _Static, channels: Mapping[str, np.ndarray]) -> list[str]:
     """Slip beyond each axle's tyre law range (one message, the worst axle named) and
-    road-wheel angles beyond the steering lock."""
+    road-wheel angles beyond the steering lock (all axles at once, one array operation each)."""
     beyond: list[tuple[float, str]] = []  # (how far beyond, 1 = at the limit; description)
+    steer_names = [f"steer_{a.unit}_{a.index}" for a in static.axles]
+    steer_names = [name for name in steer_names if name in channels]
     worst_steer = 0.0
-    for i, unit in enumerate(combination.units):
-        for k, axle in enumerate(unit.axles):
-            steer = channels.get(f"steer_{i}_{k}")
-            if steer is not None:
-                worst_steer = max(worst_steer, _max_abs(steer))
-            slip = channels.get(f"slip_{i}_{k}")
-            fz = channels.get(f"fz_{i}_{k}")
-            if slip is None or fz is None:
-                continue
-            ok = np.isfinite(slip) & np.isfinite(fz)
-            s, f = np.abs(slip[ok]), np.maximum(fz[ok], 0.0)
-            if s.size == 0:
-                continue
-            tyre = axle.tyre
-            law = type(tyre).__name__
-            if _saturates(tyre):
-                ratio = float(s.max()) / math.tan(MAX_SLIP_ANGLE)
-                if ratio > 1.0:
-                    beyond.append(
-                        (
-                            ratio,
-                            f"unit {i} axle {k}: slip {float(s.max()):.3g} beyond the {law} "
-                            f"law's fitted range tan({math.degrees(MAX_SLIP_ANGLE):.0f} deg)",
-                        )
-                    )
-                continue
-            demand = np.asarray(tyre.cornering_stiffness(f), dtype=float) * s
-            limit = (1.0 + FRICTION_MARGIN) * _friction(tyre) * f + 1.0
-            j = int(np.argmax(demand / limit))
-            if demand[j] > limit[j]:
+    if steer_names:
+        steer = np.abs(_rows(channels, steer_names))
+        steer = np.where(np.isfinite(steer), steer, 0.0)
+        worst_steer = float(steer.max())
+    rows = [
+        a
+        for a in static.axles
+        if f"slip_{a.unit}_{a.index}" in channels and f"fz_{a.unit}_{a.index}" in channels
+    ]
+    if rows:
+        slips = _rows(channels, [f"slip_{a.unit}_{a.index}" for a in rows])
+        loads = _rows(channels, [f"fz_{a.unit}_{a.index}" for a in rows])
+        ok = np.isfinite(slips) & np.isfinite(loads)
+        slips = np.where(ok, np.abs(slips), 0.0)
+        loads = np.where(ok, np.maximum(loads, 0.0), 0.0)
+        present = ok.any(axis=1)
+        peaks = slips.max(axis=1)
+        limit_slip = math.tan(MAX_SLIP_ANGLE)
+        for row in np.flatnonzero(present & (peaks > limit_slip)):
+            a = rows[row]
+            if a.saturates:
                 beyond.append(
                     (
-                        float(demand[j] / limit[j]),
-                        f"unit {i} axle {k}: slip {float(s[j]):.3g} makes the {law} law give "
-                        f"{float(demand[j]):.4g} N, beyond friction mu F_z = "
-                        f"{_friction(tyre) * float(f[j]):.4g} N",
+                        float(peaks[row]) / limit_slip,
+                        f"unit {a.unit} axle {a.index}: slip {float(peaks[row]):.3g} beyond the "
+                        f"{type(a.tyre).__name__} law's fitted range "
+                        f"tan({math.degrees(MAX_SLIP_ANGLE):.0f} deg)",
                     )
                 )
+        beyond.extend(_linear_beyond(rows, slips, loads, ok & present[:, None]))
     out: list[str] = []
     if beyond:
         _, worst = max(beyond)
@@ -296,23 +349,66 @@ def _tyre_violations(combination: Combination, channels: Mapping[str, np.ndarray
     return out
 
 
-def _friction_violation(combination: Combination, channels: Mapping[str, np.ndarray]) -> list[str]:
-    units = combination.units
-    needed = [f"{c}_{i}" for i in range(len(units)) for c in ("ax", "ay", "yaw")]
+def _linear_beyond(
+    rows: list[_Axle], slips: np.ndarray, loads: np.ndarray, ok: np.ndarray
+) -> list[tuple[float, str]]:
+    """Axles of a non-saturating law whose force ``C_alpha(F_z) |S_Y|`` exceeds friction
+    ``mu F_z`` (with :data:`FRICTION_MARGIN`, plus 1 N): ``(demand / limit, message)`` at the
+    worst sample of each. Axles of one law (equal tyres) are evaluated in one call."""
+    groups: dict[Any, list[int]] = {}
+    for row, a in enumerate(rows):
+        if not a.saturates:
+            groups.setdefault(_tyre_key(a.tyre), []).append(row)
+    out: list[tuple[float, str]] = []
+    for members in groups.values():
+        tyre, friction = rows[members[0]].tyre, rows[members[0]].friction
+        s, f = slips[members], loads[members]
+        stiffness = np.asarray(tyre.cornering_stiffness(f.ravel()), dtype=float)
+        demand = stiffness.reshape(f.shape) * s
+        limit = (1.0 + FRICTION_MARGIN) * friction * f + 1.0
+        ratios = np.where(ok[members], demand / limit, -np.inf)
+        worst = np.argmax(ratios, axis=1)
+        for m, row in enumerate(members):
+            j = int(worst[m])
+            if ratios[m, j] > 1.0:
+                a = rows[row]
+                out.append(
+                    (
+                        float(demand[m, j] / limit[m, j]),
+                        f"unit {a.unit} axle {a.index}: slip {float(s[m, j]):.3g} makes the "
+                        f"{type(a.tyre).__name__} law give {float(demand[m, j]):.4g} N, beyond "
+                        f"friction mu F_z = {friction * float(f[m, j]):.4g} N",
+                    )
+                )
+    return out
+
+
+def _tyre_key(tyre: Any) -> Any:
+    """Tyres equal as values share one evaluation (identity for an unhashable law)."""
+    try:
+        hash(tyre)
+    except TypeError:
+        return id(tyre)
+    return tyre
+
+
+def _friction_violation(static: _Static, channels: Mapping[str, np.ndarray]) -> list[str]:
+    n = len(static.masses)
+    needed = [f"{c}_{i}" for i in range(n) for c in ("ax", "ay", "yaw")]
     if not all(key in channels for key in needed):
         return []
-    fx = np.zeros_like(channels["ay_0"], dtype=float)
-    fy = np.zeros_like(fx)
-    total = 0.0
-    for i, unit in enumerate(units):
-        psi, ax, ay = channels[f"yaw_{i}"], channels[f"ax_{i}"], channels[f"ay_{i}"]
-        fx = fx + unit.mass * (ax * np.cos(psi) - ay * np.sin(psi))
-        fy = fy + unit.mass * (ax * np.sin(psi) + ay * np.cos(psi))
-        total += unit.mass
-    acc = np.hypot(fx, fy) / total
+    psi = _rows(channels, [f"yaw_{i}" for i in range(n)])
+    ax = _rows(channels, [f"ax_{i}" for i in range(n)])
+    ay = _rows(channels, [f"ay_{i}" for i in range(n)])
+    c, s = np.cos(psi), np.sin(psi)
+    m = np.asarray(static.masses)[:, None]
+    # Newton: the horizontal tyre force on the combination over its mass (earth axes)
+    fx = (m * (ax * c - ay * s)).sum(axis=0)
+    fy = (m * (ax * s + ay * c)).sum(axis=0)
+    with np.errstate(invalid="ignore"):
+        acc = np.hypot(fx, fy) / sum(static.masses)
     acc = acc[np.isfinite(acc)]
-    mu = max(_friction(axle.tyre) for unit in units for axle in unit.axles)
-    available = mu * _G
+    available = static.friction * _G
     if acc.size and float(acc.max()) > (1.0 + FRICTION_MARGIN) * available:
         return [
             f"horizontal acceleration of the combination reaches {float(acc.max()):.4g} m/s^2, "
