@@ -74,16 +74,31 @@ class Channels(Mapping[str, np.ndarray]):
     a plain ``dict`` of every channel.
     """
 
-    __slots__ = ("_groups", "_values", "_raw")
+    __slots__ = ("_groups", "_values", "_raw", "_blocks")
 
     def __init__(
         self,
         groups: dict[str, Callable[[], dict[str, np.ndarray]]],
         raw: tuple[np.ndarray, ...] = (),
+        blocks: dict[str, tuple[np.ndarray, tuple[str, ...]]] | None = None,
     ) -> None:
         self._groups = groups
         self._values: dict[str, np.ndarray] = {}
         self._raw = raw
+        self._blocks = blocks or {}
+
+    def block(self, names: list[str]) -> np.ndarray | None:
+        """The channels ``names`` as the columns of one recorded array ``(n_samples,
+        len(names))`` (a view, nothing computed), if they are exactly one recorded block (e.g.
+        every axle's ``slip_i_k`` in axle order); else ``None``."""
+        if not names:
+            return None
+        prefix = names[0].rsplit("_", 2)[0] if names[0].count("_") >= 2 else names[0]
+        for key in (prefix, names[0].rsplit("_", 1)[0]):
+            entry = self._blocks.get(key)
+            if entry is not None and list(entry[1]) == names:
+                return entry[0]
+        return None
 
     def __getitem__(self, name: str) -> np.ndarray:
         value = self._values.get(name)
@@ -211,11 +226,34 @@ def build_channels(
     )
     # model-specific channels (the two-track model's wheel loads, roll angles, LTR, ...)
     raw: tuple[np.ndarray, ...] = (time, xs, us, unit_out, axle_out, poses)
+    # recorded blocks of several channels, read at once by the validity guards
+    blocks: dict[str, tuple[np.ndarray, tuple[str, ...]]] = {
+        "yaw": (poses[:, :, 2], tuple(f"yaw_{i}" for i in range(n)))
+    }
+    if not kinematic:
+        axle_names = _axle_names(p)
+        for col, name, _ in _AXLE_COLUMNS:
+            blocks[name] = (axle_out[:, :, col], tuple(f"{name}_{a}" for a in axle_names))
+        for col, name, _ in _UNIT_COLUMNS:
+            blocks[name] = (unit_out[:, :, col], tuple(f"{name}_{i}" for i in range(n)))
     extra = getattr(model, "extra_channels", None)
     if extra is not None:
         raw = ()
-        views(dict(extra(xs, us)))
-    return Channels(groups, raw), units
+        more = dict(extra(xs, us))
+        views(more)
+        blocks = {k: v for k, v in blocks.items() if not set(v[1]) & set(more)}
+    return Channels(groups, raw, blocks), units
+
+
+def _axle_names(p: Any) -> list[str]:
+    """``"i_j"`` (unit, axle within the unit) of every packed axle, in packed order."""
+    counters = [0] * p.n_units
+    out = []
+    for k in range(p.n_axles):
+        i = int(p.axle_int[k, AI_UNIT])
+        out.append(f"{i}_{counters[i]}")
+        counters[i] += 1
+    return out
 
 
 _UNIT_COLUMNS = (

@@ -268,12 +268,13 @@ def check_channels(model: Any, channels: Mapping[str, np.ndarray], completed: bo
     out: list[str] = []
     combination: Combination = model.combination
     static = _static(combination)
-    if completed:
-        raw_finite = getattr(channels, "raw_finite", None)
-        if raw_finite is None or raw_finite() is not True:
-            bad = sorted(k for k, v in channels.items() if not np.all(np.isfinite(v)))
-            if bad:
-                out.append(f"non-finite values in channels {bad[:5]}")
+    raw_finite = getattr(channels, "raw_finite", None)
+    # every channel finite, known from the recorded arrays: the guards need no masks
+    finite = raw_finite is not None and raw_finite() is True
+    if completed and not finite:
+        bad = sorted(k for k, v in channels.items() if not np.all(np.isfinite(v)))
+        if bad:
+            out.append(f"non-finite values in channels {bad[:5]}")
     # articulation and reversing
     for i, limit in enumerate(static.limits):
         key = f"articulation_{i}"
@@ -290,17 +291,25 @@ def check_channels(model: Any, channels: Mapping[str, np.ndarray], completed: bo
                 f"reversing (forward speed {float(np.min(vx)):.3g} m/s): the {model.name} model "
                 "does not support it"
             )
-    out.extend(_tyre_violations(static, channels))
-    out.extend(_friction_violation(static, channels))
+    out.extend(_tyre_violations(static, channels, finite))
+    out.extend(_friction_violation(static, channels, finite))
     return out
 
 
 def _rows(channels: Mapping[str, np.ndarray], names: list[str]) -> np.ndarray:
-    """The named channels stacked as rows ``(len(names), n_samples)``."""
+    """The named channels as rows ``(len(names), n_samples)``: a view of the recorded block
+    where the channels are one (:meth:`~roadtrain.models.channels.Channels.block`), else
+    stacked."""
+    block = getattr(channels, "block", None)
+    found = block(names) if block is not None else None
+    if found is not None:
+        return np.ascontiguousarray(np.asarray(found, dtype=float).T)
     return np.stack([np.asarray(channels[name], dtype=float) for name in names])
 
 
-def _tyre_violations(static: _Static, channels: Mapping[str, np.ndarray]) -> list[str]:
+def _tyre_violations(
+    static: _Static, channels: Mapping[str, np.ndarray], finite: bool = False
+) -> list[str]:
     """Slip beyond each axle's tyre law range (one message, the worst axle named) and
     road-wheel angles beyond the steering lock (all axles at once, one array operation each)."""
     beyond: list[tuple[float, str]] = []  # (how far beyond, 1 = at the limit; description)
@@ -309,7 +318,8 @@ def _tyre_violations(static: _Static, channels: Mapping[str, np.ndarray]) -> lis
     worst_steer = 0.0
     if steer_names:
         steer = np.abs(_rows(channels, steer_names))
-        steer = np.where(np.isfinite(steer), steer, 0.0)
+        if not finite:
+            steer = np.where(np.isfinite(steer), steer, 0.0)
         worst_steer = float(steer.max())
     rows = [
         a
@@ -319,10 +329,15 @@ def _tyre_violations(static: _Static, channels: Mapping[str, np.ndarray]) -> lis
     if rows:
         slips = _rows(channels, [f"slip_{a.unit}_{a.index}" for a in rows])
         loads = _rows(channels, [f"fz_{a.unit}_{a.index}" for a in rows])
-        ok = np.isfinite(slips) & np.isfinite(loads)
-        slips = np.where(ok, np.abs(slips), 0.0)
-        loads = np.where(ok, np.maximum(loads, 0.0), 0.0)
-        present = ok.any(axis=1)
+        if finite:
+            ok = None
+            slips, loads = np.abs(slips), np.maximum(loads, 0.0)
+            present = np.full(len(rows), slips.shape[1] > 0)
+        else:
+            ok = np.isfinite(slips) & np.isfinite(loads)
+            slips = np.where(ok, np.abs(slips), 0.0)
+            loads = np.where(ok, np.maximum(loads, 0.0), 0.0)
+            present = ok.any(axis=1)
         peaks = slips.max(axis=1)
         limit_slip = math.tan(MAX_SLIP_ANGLE)
         for row in np.flatnonzero(present & (peaks > limit_slip)):
@@ -336,7 +351,7 @@ def _tyre_violations(static: _Static, channels: Mapping[str, np.ndarray]) -> lis
                         f"tan({math.degrees(MAX_SLIP_ANGLE):.0f} deg)",
                     )
                 )
-        beyond.extend(_linear_beyond(rows, slips, loads, ok & present[:, None]))
+        beyond.extend(_linear_beyond(rows, slips, loads, None if ok is None else ok))
     out: list[str] = []
     if beyond:
         _, worst = max(beyond)
@@ -350,7 +365,7 @@ def _tyre_violations(static: _Static, channels: Mapping[str, np.ndarray]) -> lis
 
 
 def _linear_beyond(
-    rows: list[_Axle], slips: np.ndarray, loads: np.ndarray, ok: np.ndarray
+    rows: list[_Axle], slips: np.ndarray, loads: np.ndarray, ok: np.ndarray | None
 ) -> list[tuple[float, str]]:
     """Axles of a non-saturating law whose force ``C_alpha(F_z) |S_Y|`` exceeds friction
     ``mu F_z`` (with :data:`FRICTION_MARGIN`, plus 1 N): ``(demand / limit, message)`` at the
@@ -366,7 +381,9 @@ def _linear_beyond(
         stiffness = np.asarray(tyre.cornering_stiffness(f.ravel()), dtype=float)
         demand = stiffness.reshape(f.shape) * s
         limit = (1.0 + FRICTION_MARGIN) * friction * f + 1.0
-        ratios = np.where(ok[members], demand / limit, -np.inf)
+        ratios = demand / limit
+        if ok is not None:
+            ratios = np.where(ok[members], ratios, -np.inf)
         worst = np.argmax(ratios, axis=1)
         for m, row in enumerate(members):
             j = int(worst[m])
@@ -392,7 +409,9 @@ def _tyre_key(tyre: Any) -> Any:
     return tyre
 
 
-def _friction_violation(static: _Static, channels: Mapping[str, np.ndarray]) -> list[str]:
+def _friction_violation(
+    static: _Static, channels: Mapping[str, np.ndarray], finite: bool = False
+) -> list[str]:
     n = len(static.masses)
     needed = [f"{c}_{i}" for i in range(n) for c in ("ax", "ay", "yaw")]
     if not all(key in channels for key in needed):
@@ -407,7 +426,8 @@ def _friction_violation(static: _Static, channels: Mapping[str, np.ndarray]) -> 
     fy = (m * (ax * s + ay * c)).sum(axis=0)
     with np.errstate(invalid="ignore"):
         acc = np.hypot(fx, fy) / sum(static.masses)
-    acc = acc[np.isfinite(acc)]
+    if not finite:
+        acc = acc[np.isfinite(acc)]
     available = static.friction * _G
     if acc.size and float(acc.max()) > (1.0 + FRICTION_MARGIN) * available:
         return [
