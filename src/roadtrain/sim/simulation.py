@@ -36,6 +36,7 @@ from roadtrain.sim.controllers import (
     acceleration_force,
     allocate_force,
     tabulated_output,
+    tabulated_update,
 )
 from roadtrain.sim.result import SimulationResult
 from roadtrain.sim.signals import Signal
@@ -244,11 +245,13 @@ class Simulation:
     ) -> SimulationResult:
         """Integrate with scipy ``solve_ivp`` (adaptive), the same piecewise-linear inputs.
 
-        Only for tabulated inputs (no in-loop controller memory); the speed hold is evaluated
-        continuously (without integral action). The integration restarts at every input
-        breakpoint (:meth:`input_breakpoints`), so no input pulse is stepped over; runs of
-        breakpoints at consecutive samples (a sampled smooth signal) are integrated in one call
-        with steps no longer than ``dt``.
+        Only for tabulated inputs. The integration restarts at every input breakpoint
+        (:meth:`input_breakpoints`), so no input pulse is stepped over; runs of breakpoints at
+        consecutive samples (a sampled smooth signal) are integrated in one call with steps no
+        longer than ``dt``. A speed hold with integral action is the kernel's sampled
+        controller: its integral of the speed error is advanced at every output sample from the
+        state there (:func:`~roadtrain.sim.controllers.tabulated_update`, as in the kernel) and
+        held in between, so the reference restarts at every sample then.
         """
         from scipy.integrate import solve_ivp
 
@@ -259,8 +262,9 @@ class Simulation:
                 "run_reference supports tabulated inputs only",
             )
         params = self.controller.params()
-        state = self.controller.initial_state()
-        state[0] = 0.0
+        state = self.controller.initial_state().copy()
+        hold = self.controller.speed_hold
+        sampled = hold is not None and hold.integral_gain > 0.0
         u = np.zeros(self.system.n_inputs)
         forms = self.forms
 
@@ -271,12 +275,21 @@ class Simulation:
         def f(t: float, x: np.ndarray) -> np.ndarray:
             return self._rhs(x, inputs_at(t, x))
 
+        n_samples = len(self.time)
+        if sampled:
+            segments = [(k, k + 1, False) for k in range(n_samples - 1)]
+        else:
+            segments = _segments(self.input_breakpoints(), n_samples)
         rows: list[np.ndarray] = [self.initial_state[None, :]]
+        us_rows: list[np.ndarray] = []
         completed = True
         message = "ok"
         x = self.initial_state
-        for first, last, busy in _segments(self.input_breakpoints(), len(self.time)):
+        for first, last, busy in segments:
             times = self.time[first : last + 1]
+            if sampled:
+                tabulated_update(float(times[0]), x, params, state)
+                us_rows.append(inputs_at(float(times[0]), x))
             sol = solve_ivp(
                 f,
                 (times[0], times[-1]),
@@ -295,14 +308,22 @@ class Simulation:
             rows.append(ys[1:])
             x = ys[-1]
         xs = np.vstack(rows)
-        if xs.shape[0] < len(self.time):
-            xs = np.vstack([xs, np.full((len(self.time) - xs.shape[0], xs.shape[1]), np.nan)])
-        us = np.array(
-            [
-                inputs_at(t, x) if np.all(np.isfinite(x)) else np.zeros(u.shape)
-                for t, x in zip(self.time, xs, strict=True)
-            ]
-        )
+        if xs.shape[0] < n_samples:
+            xs = np.vstack([xs, np.full((n_samples - xs.shape[0], xs.shape[1]), np.nan)])
+        if sampled:
+            if completed:
+                tabulated_update(float(self.time[-1]), x, params, state)
+                us_rows.append(inputs_at(float(self.time[-1]), x))
+            while len(us_rows) < n_samples:
+                us_rows.append(np.zeros(u.shape))
+            us = np.array(us_rows)
+        else:
+            us = np.array(
+                [
+                    inputs_at(t, x) if np.all(np.isfinite(x)) else np.zeros(u.shape)
+                    for t, x in zip(self.time, xs, strict=True)
+                ]
+            )
         recorded = _record(self.model, xs, us, forms.arrays)
         return self._result(xs, us, recorded, completed, message, integrator=f"solve_ivp-{method}")
 

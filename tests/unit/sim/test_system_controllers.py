@@ -121,3 +121,25 @@ def test_run_reference_honours_a_short_pulse(model: OneTrackModel) -> None:
     assert peak > 0.01
     assert np.max(np.abs(reference)) == pytest.approx(peak, rel=0.02)
     assert np.max(np.abs(reference - fixed)) < 0.02 * peak
+
+
+def test_run_reference_honours_the_integral_action_of_the_speed_hold(
+    model: OneTrackModel,
+) -> None:
+    """The speed hold's integral of the speed error is the kernel's sampled controller (advanced
+    at every output sample): the adaptive reference must reproduce it, not drop it. The steady
+    cornering drag is a resistance the feed-forward misses, so the integral matters."""
+    steer = {"steer": Ramp(rate=0.01, duration=1.0, start=0.5)}
+    runs = {}
+    for ki in (0.0, 1.0):
+        hold = SpeedHold(target_speed=25.0, gain=2.0, integral_gain=ki)
+        sim = Simulation(model, steer, duration=6.0, dt=0.02, speed_hold=hold)
+        runs[ki] = (sim.run(), sim.run_reference(rtol=1e-10, atol=1e-12))
+    fixed, reference = runs[1.0]
+    gap = np.max(np.abs(reference["vx_0"] - fixed["vx_0"]))
+    effect = np.max(np.abs(runs[1.0][0]["vx_0"] - runs[0.0][0]["vx_0"]))
+    assert effect > 1e-3  # the integral action changes the speed by millimetres per second
+    assert gap < 1e-7 * 25.0  # the reference reproduces it to the integrators' tolerance
+    np.testing.assert_allclose(reference.states, fixed.states, rtol=0, atol=1e-6)
+    # force inputs m kp (v_target - v_x): a speed gap of 1e-6 m/s is ~0.1 N at ~60 t
+    np.testing.assert_allclose(reference.inputs, fixed.inputs, rtol=0, atol=0.5)
