@@ -112,6 +112,83 @@ def cholesky_solve_in_place(a: Any, b: Any) -> Any:
     return b
 
 
+@generic_inline
+def propagate_coupling(
+    jac: Any,
+    i: Any,
+    n_yaw: Any,
+    n_active: Any,
+    roll_base: Any,
+    beta: Any,
+    c: Any,
+    s: Any,
+    cr: Any,
+    cf: Any,
+    dtheta: Any,
+    hx: Any,
+    hy: Any,
+    roll_prev: Any,
+    arm_r: Any,
+    roll_here: Any,
+    arm_f: Any,
+) -> Any:
+    """Rows ``3i .. 3i+2`` of the chain Jacobian from those of unit ``i - 1`` (in place).
+
+    The velocity of unit ``i`` in its own axes follows from that of unit ``i - 1`` across
+    coupling ``i - 1``: the rear coupling point of unit ``i - 1`` (``cr`` ahead of its CoG, at
+    roll arm ``arm_r`` above the roll axis), rotated by the articulation ``theta``
+    (``c, s = cos, sin theta``), then back to the CoG of unit ``i`` (``cf`` behind the front
+    coupling point, roll arm ``arm_f``); thesis eqs. 4.11-4.14 (Kane's generalised speeds
+    ``w``): ``nu_i = J_i w + beta_i``.
+
+    Parameters
+    ----------
+    jac
+        ``(3 n, n_w + 1)`` Jacobian rows of every unit; column ``beta`` holds ``beta_i``.
+    i
+        The unit (``>= 1``).
+    n_yaw, n_active
+        Yaw columns ``0 .. n_yaw - 1`` and, beyond them, roll columns ``roll_base ..`` up to
+        ``n_active`` columns in all: the columns where ``J_i`` can be non-zero.
+    roll_base
+        First roll column (the one-track model has none: ``n_active == n_yaw``).
+    beta
+        Column of the velocity-dependent term ``beta``.
+    c, s, cr, cf, dtheta
+        ``cos theta``, ``sin theta`` [-], coupling positions from the CoGs [m], articulation
+        rate [rad/s].
+    hx, hy
+        Velocity of the coupling point in the axes of unit ``i - 1`` [m/s].
+    roll_prev, arm_r, roll_here, arm_f
+        Roll columns of units ``i - 1`` and ``i`` (``-1``: none) and the coupling's heights
+        above their roll axes [m].
+    """
+    for idx in range(n_active):
+        if idx < n_yaw:
+            j = idx
+        else:
+            j = roll_base + idx - n_yaw
+        jx = jac[3 * (i - 1), j]
+        jy = jac[3 * (i - 1) + 1, j] + cr * jac[3 * (i - 1) + 2, j]
+        jr = jac[3 * (i - 1) + 2, j]
+        if j == 3 + i - 1:
+            jr = jr - 1.0
+        if j == roll_prev:
+            jy = jy - arm_r
+        jac[3 * i, j] = c * jx - s * jy
+        jac[3 * i + 1, j] = s * jx + c * jy - cf * jr
+        if j == roll_here:
+            jac[3 * i + 1, j] = jac[3 * i + 1, j] + arm_f
+        jac[3 * i + 2, j] = jr
+    bx = jac[3 * (i - 1), beta]
+    by = jac[3 * (i - 1) + 1, beta] + cr * jac[3 * (i - 1) + 2, beta]
+    br = jac[3 * (i - 1) + 2, beta]
+    jac[3 * i, beta] = c * bx - s * by + dtheta * (-s * hx - c * hy)
+    jac[3 * i + 1, beta] = s * bx + c * by + dtheta * (c * hx - s * hy) - cf * br
+    jac[3 * i + 2, beta] = br
+    return jac
+
+
 @generic
 def one_track_dynamics(
     x: Any,
@@ -175,21 +252,9 @@ def one_track_dynamics(
             hx = vx
             hy = vy + cr * r
             # J_i depends on the first 3 + i generalised speeds only (columns beyond are zero)
-            for j in range(3 + i):
-                jx = jac[3 * (i - 1), j]
-                jy = jac[3 * (i - 1) + 1, j] + cr * jac[3 * (i - 1) + 2, j]
-                jr = jac[3 * (i - 1) + 2, j]
-                if j == 3 + i - 1:
-                    jr = jr - 1.0
-                jac[3 * i, j] = c * jx - s * jy
-                jac[3 * i + 1, j] = s * jx + c * jy - cf * jr
-                jac[3 * i + 2, j] = jr
-            bx = jac[3 * (i - 1), nq]
-            by = jac[3 * (i - 1) + 1, nq] + cr * jac[3 * (i - 1) + 2, nq]
-            br = jac[3 * (i - 1) + 2, nq]
-            jac[3 * i, nq] = c * bx - s * by + dtheta * (-s * hx - c * hy)
-            jac[3 * i + 1, nq] = s * bx + c * by + dtheta * (c * hx - s * hy) - cf * br
-            jac[3 * i + 2, nq] = br
+            propagate_coupling(
+                jac, i, 3 + i, 3 + i, nq, nq, c, s, cr, cf, dtheta, hx, hy, -1, 0.0, -1, 0.0
+            )
             r = r - dtheta
             vx = c * hx - s * hy
             vy = s * hx + c * hy - cf * r

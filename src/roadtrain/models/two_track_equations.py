@@ -60,6 +60,7 @@ from roadtrain.models.one_track_equations import (
     AXLE_OUT_SIZE,
     UNIT_OUT_SIZE,
     cholesky_solve_in_place,
+    propagate_coupling,
     slip_denominator,
 )
 from roadtrain.tyre import (
@@ -288,29 +289,26 @@ def two_track_core(
             s = sin(theta)
             hx = vx
             hy = vy + cr * r - arm_r * p_prev
-            for idx in range(n_active):
-                if idx < n_yaw:
-                    j = idx
-                else:
-                    j = nq + idx - n_yaw
-                jx = jac[3 * (i - 1), j]
-                jy = jac[3 * (i - 1) + 1, j] + cr * jac[3 * (i - 1) + 2, j]
-                jr = jac[3 * (i - 1) + 2, j]
-                if j == 3 + i - 1:
-                    jr = jr - 1.0
-                if j == nq + g_prev:
-                    jy = jy - arm_r
-                jac[3 * i, j] = c * jx - s * jy
-                jac[3 * i + 1, j] = s * jx + c * jy - cf * jr
-                if j == col_p:
-                    jac[3 * i + 1, j] = jac[3 * i + 1, j] + arm_f
-                jac[3 * i + 2, j] = jr
-            bx = jac[3 * (i - 1), nw]
-            by = jac[3 * (i - 1) + 1, nw] + cr * jac[3 * (i - 1) + 2, nw]
-            br = jac[3 * (i - 1) + 2, nw]
-            jac[3 * i, nw] = c * bx - s * by + dtheta * (-s * hx - c * hy)
-            jac[3 * i + 1, nw] = s * bx + c * by + dtheta * (c * hx - s * hy) - cf * br
-            jac[3 * i + 2, nw] = br
+            # the one-track propagation with the roll columns and the coupling's roll arms
+            propagate_coupling(
+                jac,
+                i,
+                n_yaw,
+                n_active,
+                nq,
+                nw,
+                c,
+                s,
+                cr,
+                cf,
+                dtheta,
+                hx,
+                hy,
+                nq + g_prev,
+                arm_r,
+                col_p,
+                arm_f,
+            )
             r = r - dtheta
             vx = c * hx - s * hy
             vy = s * hx + c * hy - cf * r + arm_f * p_here
