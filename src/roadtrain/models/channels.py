@@ -8,7 +8,8 @@ Channel names (i: unit index, k: axle index within its unit):
 * ``articulation_i`` [rad] (theta_i = psi_i - psi_{i+1}), ``articulation_rate_i`` [rad/s];
 * ``axle_x_i_k``, ``axle_y_i_k`` - axle centre position [m]; ``slip_i_k`` (S_Y [-]),
   ``fx_i_k``, ``fy_i_k`` (wheel axes [N]), ``fz_i_k`` [N], ``steer_i_k`` [rad];
-* ``corner_x_i_c``, ``corner_y_i_c`` for c in ``fl, fr, rl, rr`` - body box corners [m].
+* ``corner_x_i_c``, ``corner_y_i_c`` for c in ``fl, fr, rl, rr`` - body box corners [m] (units
+  with a body box).
 
 A model with an ``extra_channels(xs, us)`` method (the two-track model,
 :mod:`roadtrain.models.two_track`) adds its own channels, ``name: (values, unit)``, to these.
@@ -209,6 +210,8 @@ def build_channels(
                 }
             )
     for i in range(n):
+        if not model.combination.units[i].has_body_box:
+            continue  # a dynamics-only unit: no body box, no corner channels
         box = (
             float(p.unit_real[i, U_BODY_FRONT]),
             float(p.unit_real[i, U_BODY_REAR]),

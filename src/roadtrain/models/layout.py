@@ -26,6 +26,7 @@ Array layouts (row per unit / per axle):
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -191,13 +192,17 @@ def pack(
         else:
             lead = front
         kin_x = kinematic_equivalent_axle(unit, lead) if lead > unit.group_centre(-1) else lead
+        # no body box (a dynamics-only unit): NaN, never read by the equations; the System's
+        # box accessors refuse it by name
+        box_front = unit.body_front - cog if unit.body_front is not None else math.nan
+        box_rear = unit.body_rear - cog if unit.body_rear is not None else math.nan
         unit_real[i] = [
             unit.mass,
             unit.yaw_inertia,
             front - cog,
             rear - cog,
-            unit.body_front - cog,
-            unit.body_rear - cog,
+            box_front,
+            box_rear,
             0.5 * unit.body_width,
             kin_x - cog,
         ]

@@ -357,14 +357,24 @@ class System:
         return self._unit_col(U_KIN_AXLE)
 
     @property
+    def has_body_boxes(self) -> bool:
+        """Whether every unit has a body box (dynamics-only units have none)."""
+        return all(unit.has_body_box for unit in self.combination.units)
+
+    def _boxes(self, column: int, purpose: str) -> np.ndarray:
+        for unit in self.combination.units:
+            unit.body_box(purpose)  # a clear error naming the unit without a box
+        return self._unit_col(column)
+
+    @property
     def body_front_x(self) -> np.ndarray:
-        """Front of each body box from its CoG [m]."""
-        return self._unit_col(U_BODY_FRONT)
+        """Front of each body box from its CoG [m] (a clear error for a unit without a box)."""
+        return self._boxes(U_BODY_FRONT, "the body outline (System.body_front_x)")
 
     @property
     def body_rear_x(self) -> np.ndarray:
-        """Rear of each body box from its CoG [m]."""
-        return self._unit_col(U_BODY_REAR)
+        """Rear of each body box from its CoG [m] (a clear error for a unit without a box)."""
+        return self._boxes(U_BODY_REAR, "the body outline (System.body_rear_x)")
 
     @property
     def body_half_width(self) -> np.ndarray:

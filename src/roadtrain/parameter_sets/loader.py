@@ -244,7 +244,8 @@ def _check_plausible(combination: Combination, source: str) -> None:
     for i, unit in enumerate(combination.units):
         for key in ("mass", "yaw_inertia", "cog_height", "body_width"):
             check(f"units[{i}].{key}", key, getattr(unit, key))
-        check(f"units[{i}].body_front", "body_length", unit.body_front - unit.body_rear)
+        if unit.has_body_box:
+            check(f"units[{i}].body_front", "body_length", unit.length)
         for k, axle in enumerate(unit.axles):
             check(f"units[{i}].axles[{k}].track_width", "track_width", axle.track_width)
 

@@ -104,8 +104,9 @@ def crossfall_steady_state(combination: Combination, crossfall: float) -> dict[s
             hy = py + coupling.towing_x * math.sin(psi[i - 1])
             px = hx - coupling.towed_x * math.cos(psi[i])
             py = hy - coupling.towed_x * math.sin(psi[i])
-        half = 0.5 * unit.body_width
-        for bx in (unit.body_front, unit.body_rear):
+        body_front, body_rear, width = unit.body_box("the swept path")
+        half = 0.5 * width
+        for bx in (body_front, body_rear):
             for by in (half, -half):
                 corners.append(py + bx * math.sin(psi[i]) + by * math.cos(psi[i]))
         for axle in unit.axles:

@@ -36,6 +36,7 @@ from typing import Any
 
 import numpy as np
 
+from roadtrain.errors import RoadtrainValidationError
 from roadtrain.vehicle.combination import Combination, CouplingKind
 from roadtrain.vehicle.unit import UnitKind
 
@@ -103,40 +104,53 @@ def _overlap(a: np.ndarray, b: np.ndarray) -> bool:
     return True
 
 
+def _coupling_limit(combination: Combination, i: int) -> float:
+    """Geometric jack-knife limit of coupling ``i`` [rad] (:func:`jackknife_limit`)."""
+    coupling = combination.couplings[i]
+    if coupling.kind is CouplingKind.RIGID:
+        return math.inf
+    front, rear = combination.units[i], combination.units[i + 1]
+    if front.kind in (UnitKind.DOLLY, UnitKind.C_DOLLY):
+        # a dolly sits beneath the unit it carries: their plan-view boxes overlap at any
+        # angle without touching; the limit is the fifth wheel's own range
+        return FIFTH_WHEEL_RANGE
+    purpose = f"the geometric jack-knife limit of coupling {i}"
+    front_front, front_rear, front_width = front.body_box(purpose)
+    rear_front, rear_rear, rear_width = rear.body_box(purpose)
+    # both boxes in coordinates with the coupling point at the origin, x forward
+    towing_front = front_front - coupling.towing_x
+    towing_rear = front_rear - coupling.towing_x
+    towed_front = rear_front - coupling.towed_x
+    towed_rear = rear_rear - coupling.towed_x
+    # the parts that do not already overlap in straight running (different heights)
+    towing_part = (towing_front, max(towing_rear, towed_front))
+    towed_part = (min(towed_front, towing_rear), towed_rear)
+    if towing_part[0] <= towing_part[1] or towed_part[0] <= towed_part[1]:
+        return math.pi
+    a = _box(*towing_part, 0.5 * front_width)
+    b0 = _box(*towed_part, 0.5 * rear_width)
+    for theta in np.radians(np.arange(0.5, 180.0, 0.5)):
+        c, s = math.cos(theta), math.sin(theta)
+        b = b0 @ np.array([[c, s], [-s, c]])
+        if _overlap(a, b):
+            return float(theta)
+    return math.pi
+
+
 @functools.lru_cache(maxsize=256)
 def _limits(combination: Combination) -> tuple[float, ...]:
+    return tuple(_coupling_limit(combination, i) for i in range(len(combination.couplings)))
+
+
+def _guard_limits(combination: Combination) -> tuple[float, ...]:
+    """The jack-knife limits the guards apply: ``inf`` (not judged) at a coupling whose bodies
+    have no box (dynamics-only units; the other ranges still apply)."""
     out = []
-    for i, coupling in enumerate(combination.couplings):
-        if coupling.kind is CouplingKind.RIGID:
+    for i in range(len(combination.couplings)):
+        try:
+            out.append(_coupling_limit(combination, i))
+        except RoadtrainValidationError:
             out.append(math.inf)
-            continue
-        front, rear = combination.units[i], combination.units[i + 1]
-        if front.kind in (UnitKind.DOLLY, UnitKind.C_DOLLY):
-            # a dolly sits beneath the unit it carries: their plan-view boxes overlap at any
-            # angle without touching; the limit is the fifth wheel's own range
-            out.append(FIFTH_WHEEL_RANGE)
-            continue
-        # both boxes in coordinates with the coupling point at the origin, x forward
-        towing_front = front.body_front - coupling.towing_x
-        towing_rear = front.body_rear - coupling.towing_x
-        towed_front = rear.body_front - coupling.towed_x
-        towed_rear = rear.body_rear - coupling.towed_x
-        # the parts that do not already overlap in straight running (different heights)
-        towing_part = (towing_front, max(towing_rear, towed_front))
-        towed_part = (min(towed_front, towing_rear), towed_rear)
-        if towing_part[0] <= towing_part[1] or towed_part[0] <= towed_part[1]:
-            out.append(math.pi)
-            continue
-        a = _box(*towing_part, 0.5 * front.body_width)
-        b0 = _box(*towed_part, 0.5 * rear.body_width)
-        limit = math.pi
-        for theta in np.radians(np.arange(0.5, 180.0, 0.5)):
-            c, s = math.cos(theta), math.sin(theta)
-            b = b0 @ np.array([[c, s], [-s, c]])
-            if _overlap(a, b):
-                limit = float(theta)
-                break
-        out.append(limit)
     return tuple(out)
 
 
@@ -150,7 +164,8 @@ def jackknife_limit(combination: Combination) -> tuple[float, ...]:
     (the tractor box ahead of the semitrailer's front face). A pair that can fold fully gets
     ``pi``. The boxes are symmetric about the centre line, so the limit holds for both signs.
     A dolly carries its towed unit above it, so a coupling behind a dolly gets the fifth
-    wheel's range :data:`FIFTH_WHEEL_RANGE` instead.
+    wheel's range :data:`FIFTH_WHEEL_RANGE` instead. A unit without a body box (dynamics only)
+    gets a clear error naming it (the run guards then skip that coupling's geometric limit).
     """
     try:
         return _limits(combination)
@@ -184,7 +199,7 @@ def check_states(model: Any, xs: np.ndarray) -> list[str]:
     out: list[str] = []
     finite_rows = np.all(np.isfinite(xs), axis=1)
     n = model.n_units
-    limits = jackknife_limit(model.combination)
+    limits = _static(model.combination).limits
     for i, limit in enumerate(limits):
         peak = _max_abs(xs[finite_rows, 3 + i])
         if peak > limit:
@@ -241,7 +256,9 @@ def _static(combination: Combination) -> _Static:
         axles=axles,
         masses=tuple(float(unit.mass) for unit in combination.units),
         friction=max(axle.friction for axle in axles),
-        limits=jackknife_limit(combination),
+        limits=_guard_limits(combination)
+        if not all(u.has_body_box for u in combination.units)
+        else jackknife_limit(combination),
     )
     if len(_STATIC) >= 256:
         _STATIC.pop(next(iter(_STATIC)))

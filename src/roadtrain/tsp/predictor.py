@@ -47,8 +47,9 @@ def vehicle_geometry(combination: Any) -> tuple[FloatArray, FloatArray]:
     """
     boxes, axles = [], []
     for i, unit in enumerate(combination.units):
-        centre = 0.5 * (unit.body_front + unit.body_rear) - unit.cog_x
-        boxes.append([centre, unit.body_front - unit.body_rear, unit.body_width])
+        front, rear, width = unit.body_box("the traffic situation prediction (unit boxes)")
+        centre = 0.5 * (front + rear) - unit.cog_x
+        boxes.append([centre, front - rear, width])
         for axle in unit.axles:
             axles.append([float(i), axle.position - unit.cog_x, 0.5 * axle.track_width])
     return np.array(boxes, dtype=float), np.array(axles, dtype=float)

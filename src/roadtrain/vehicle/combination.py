@@ -157,17 +157,23 @@ class Combination:
                 coupling.kind.value,
                 f"a {towed.kind.value} is towed by {sorted(k.value for k in allowed)}",
             )
-        rearmost = towing.body_rear
-        if coupling.kind is not CouplingKind.FIFTH_WHEEL:
-            rearmost -= MAX_HITCH_BEHIND_BODY
-        if not rearmost <= coupling.towing_x <= towing.body_front:
-            raise RoadtrainValidationError(
-                f"{where}.towing_x",
-                coupling.towing_x,
-                f"must lie on the towing unit '{towing.name}' [{rearmost}, {towing.body_front}]",
-            )
+        # without body boxes (dynamics-only units) the coupling points cannot be checked
+        # against the bodies
+        if towing.body_front is not None and towing.body_rear is not None:
+            rearmost = towing.body_rear
+            if coupling.kind is not CouplingKind.FIFTH_WHEEL:
+                rearmost -= MAX_HITCH_BEHIND_BODY
+            if not rearmost <= coupling.towing_x <= towing.body_front:
+                raise RoadtrainValidationError(
+                    f"{where}.towing_x",
+                    coupling.towing_x,
+                    f"must lie on the towing unit '{towing.name}' "
+                    f"[{rearmost}, {towing.body_front}]",
+                )
         if coupling.kind is CouplingKind.FIFTH_WHEEL:
-            if not towed.body_rear <= coupling.towed_x <= towed.body_front:
+            if towed.body_front is None or towed.body_rear is None:
+                pass
+            elif not towed.body_rear <= coupling.towed_x <= towed.body_front:
                 raise RoadtrainValidationError(
                     f"{where}.towed_x",
                     coupling.towed_x,
@@ -203,6 +209,7 @@ class Combination:
     def total_length(self) -> float:
         """Overall length in straight running, front face to rearmost face [m]."""
         offsets = self.reference_offsets()
-        front = max(o + u.body_front for o, u in zip(offsets, self.units, strict=True))
-        rear = min(o + u.body_rear for o, u in zip(offsets, self.units, strict=True))
+        boxes = [u.body_box("the overall length") for u in self.units]
+        front = max(o + box[0] for o, box in zip(offsets, boxes, strict=True))
+        rear = min(o + box[1] for o, box in zip(offsets, boxes, strict=True))
         return front - rear

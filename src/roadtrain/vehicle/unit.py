@@ -66,8 +66,10 @@ class Unit:
         The axles, front to rear.
     body_front, body_rear
         x of the front and rear faces of the body box [m]. The box only matters for outlines,
-        swept paths and clearances; for dynamics-only use :meth:`dynamics_only` fills in a box
-        spanning the axles and the CoG (:data:`DEFAULT_BODY_MARGIN` to spare at each end).
+        swept paths, clearances and the geometric jack-knife limit, never for the equations of
+        motion: for dynamics-only use leave both out (``None``); whatever needs the box then
+        asks for it through :meth:`body_box`, which names the unit and the missing field.
+        (:meth:`dynamics_only` instead fills in a box spanning the axles and the CoG.)
     body_width
         Width of the body box [m].
     roll
@@ -83,8 +85,8 @@ class Unit:
     cog_x: float = quantity("m")
     cog_height: float = quantity("m", default=1.0)
     axles: tuple[Axle, ...]
-    body_front: float = quantity("m")
-    body_rear: float = quantity("m")
+    body_front: float | None = quantity("m", default=None)
+    body_rear: float | None = quantity("m", default=None)
     body_width: float = quantity("m", default=2.55)
     roll: RollProperties | None = None
 
@@ -95,8 +97,14 @@ class Unit:
         check_positive("yaw_inertia", self.yaw_inertia)
         check_finite("cog_x", self.cog_x)
         check_positive("cog_height", self.cog_height)
-        check_finite("body_front", self.body_front)
-        check_finite("body_rear", self.body_rear)
+        if (self.body_front is None) != (self.body_rear is None):
+            missing = "body_front" if self.body_front is None else "body_rear"
+            raise RoadtrainValidationError(
+                missing, None, "give both body_front and body_rear, or neither (no body box)"
+            )
+        if self.body_front is not None and self.body_rear is not None:
+            check_finite("body_front", self.body_front)
+            check_finite("body_rear", self.body_rear)
         check_positive("body_width", self.body_width)
         if not isinstance(self.axles, tuple) or len(self.axles) == 0:
             raise RoadtrainValidationError("axles", self.axles, "must be a non-empty tuple of Axle")
@@ -123,11 +131,13 @@ class Unit:
                 )
         if groups[0] != 0:
             raise RoadtrainValidationError("axles[0].group", groups[0], "the first group is 0")
-        if not self.body_front > self.body_rear:
+        if self.body_front is None or self.body_rear is None:
+            pass  # no body box: dynamics only
+        elif not self.body_front > self.body_rear:
             raise RoadtrainValidationError(
                 "body_rear", self.body_rear, f"must be behind body_front = {self.body_front}"
             )
-        if not self.body_rear <= self.cog_x <= self.body_front:
+        elif not self.body_rear <= self.cog_x <= self.body_front:
             raise RoadtrainValidationError(
                 "cog_x",
                 self.cog_x,
@@ -182,6 +192,24 @@ class Unit:
                 fields[name] = fields[name] + shift
         return cls.dynamics_only(cog_x=shift, **fields)
 
+    @property
+    def has_body_box(self) -> bool:
+        """Whether the unit has a body box (``body_front`` and ``body_rear`` given)."""
+        return self.body_front is not None and self.body_rear is not None
+
+    def body_box(self, purpose: str = "this") -> tuple[float, float, float]:
+        """``(body_front, body_rear, body_width)`` [m]; a clear error naming the unit and the
+        field if the unit was defined without a body box (dynamics only) and ``purpose`` (what
+        asks for it: outlines, swept paths, clearances, the jack-knife limit) needs one."""
+        if self.body_front is None or self.body_rear is None:
+            raise RoadtrainValidationError(
+                f"unit '{self.name}'.body_front",
+                None,
+                f"is not given (a dynamics-only unit has no body box) and {purpose} needs the "
+                "body box: give body_front and body_rear",
+            )
+        return float(self.body_front), float(self.body_rear), float(self.body_width)
+
     def from_cog(self, x_from_cog: float) -> float:
         """A position given from the CoG [m] as a position from the unit reference (first
         axle) [m], e.g. a coupling point measured from the CoG."""
@@ -204,17 +232,18 @@ class Unit:
     @property
     def front_overhang(self) -> float:
         """Distance from the first axle forward to the body front [m]."""
-        return self.body_front
+        return self.body_box("the front overhang")[0]
 
     @property
     def rear_overhang(self) -> float:
         """Distance from the last axle back to the body rear [m]."""
-        return self.axles[-1].position - self.body_rear
+        return self.axles[-1].position - self.body_box("the rear overhang")[1]
 
     @property
     def length(self) -> float:
         """Body length [m]."""
-        return self.body_front - self.body_rear
+        front, rear, _ = self.body_box("the body length")
+        return front - rear
 
     @property
     def is_prime_mover(self) -> bool:

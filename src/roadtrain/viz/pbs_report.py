@@ -123,8 +123,12 @@ def _units_description(report: AssessmentReport) -> str:
         items.append(
             f"<li>unit {i} <b>{html.escape(u.name)}</b> ({html.escape(u.kind.value)}): "
             f"{u.mass / 1000:.2f} t, CoG x {u.cog_x:+.2f} m, h {u.cog_height:.2f} m; body "
-            f"{u.body_front:+.2f} to {u.body_rear:+.2f} m ({u.body_front - u.body_rear:.2f} m) x "
-            f"{u.body_width:.2f} m; axles at {axles} m (from the first axle)</li>"
+            + (
+                f"{u.body_front:+.2f} to {u.body_rear:+.2f} m ({u.length:.2f} m) x "
+                if u.body_front is not None and u.body_rear is not None
+                else "no body box (dynamics only) x "
+            )
+            + f"{u.body_width:.2f} m; axles at {axles} m (from the first axle)</li>"
         )
     for j, k in enumerate(report.combination.couplings):
         items.append(
