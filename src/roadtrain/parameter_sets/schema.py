@@ -226,8 +226,14 @@ class UnitSpec(BaseModel):
     cog_height: float = _quantity(
         Unit, "cog_height", "Height of the centre of gravity above ground", optional=True
     )
-    body_front: float = _quantity(Unit, "body_front", "x of the front face of the body")
-    body_rear: float = _quantity(Unit, "body_rear", "x of the rear face of the body")
+    body_front: float | None = _quantity(
+        Unit, "body_front", "x of the front face of the body (leave out: no body box)",
+        optional=True,
+    )  # fmt: skip
+    body_rear: float | None = _quantity(
+        Unit, "body_rear", "x of the rear face of the body (leave out: no body box)",
+        optional=True,
+    )  # fmt: skip
     body_width: float = _quantity(Unit, "body_width", "Width of the body", optional=True)
     axles: list[AxleSpec] = Field(min_length=1, description="The axles, front to rear")
     roll: RollSpec | None = Field(

@@ -37,6 +37,12 @@ from typing import Any
 import numpy as np
 
 from roadtrain.errors import RoadtrainValidationError
+from roadtrain.sim.guard_scans import (
+    peak_abs,
+    peak_horizontal_acceleration,
+    slip_scan,
+    worst_ratio,
+)
 from roadtrain.vehicle.combination import Combination, CouplingKind
 from roadtrain.vehicle.unit import UnitKind
 
@@ -217,7 +223,7 @@ def check_states(model: Any, xs: np.ndarray) -> list[str]:
     return out
 
 
-@dataclass(frozen=True, slots=True)
+@dataclass(frozen=True, slots=True, eq=False)
 class _Axle:
     """What the tyre guard needs of one axle (unit ``unit``, axle ``index`` within it)."""
 
@@ -308,56 +314,43 @@ def check_channels(model: Any, channels: Mapping[str, np.ndarray], completed: bo
                 f"reversing (forward speed {float(np.min(vx)):.3g} m/s): the {model.name} model "
                 "does not support it"
             )
-    out.extend(_tyre_violations(static, channels, finite))
-    out.extend(_friction_violation(static, channels, finite))
+    out.extend(_tyre_violations(static, channels))
+    out.extend(_friction_violation(static, channels))
     return out
 
 
-def _rows(channels: Mapping[str, np.ndarray], names: list[str]) -> np.ndarray:
-    """The named channels as rows ``(len(names), n_samples)``: a view of the recorded block
-    where the channels are one (:meth:`~roadtrain.models.channels.Channels.block`), else
+def _columns(channels: Mapping[str, np.ndarray], names: list[str]) -> np.ndarray:
+    """The named channels as the columns of ``(n_samples, len(names))``: a view of the recorded
+    block where the channels are one (:meth:`~roadtrain.models.channels.Channels.block`), else
     stacked."""
     block = getattr(channels, "block", None)
     found = block(names) if block is not None else None
     if found is not None:
-        return np.ascontiguousarray(np.asarray(found, dtype=float).T)
-    return np.stack([np.asarray(channels[name], dtype=float) for name in names])
+        return np.asarray(found, dtype=float)
+    return np.stack([np.asarray(channels[name], dtype=float) for name in names], axis=1)
 
 
-def _tyre_violations(
-    static: _Static, channels: Mapping[str, np.ndarray], finite: bool = False
-) -> list[str]:
+def _tyre_violations(static: _Static, channels: Mapping[str, np.ndarray]) -> list[str]:
     """Slip beyond each axle's tyre law range (one message, the worst axle named) and
-    road-wheel angles beyond the steering lock (all axles at once, one array operation each)."""
+    road-wheel angles beyond the steering lock (compiled scans, :mod:`.guard_scans`)."""
     beyond: list[tuple[float, str]] = []  # (how far beyond, 1 = at the limit; description)
     steer_names = [f"steer_{a.unit}_{a.index}" for a in static.axles]
     steer_names = [name for name in steer_names if name in channels]
     worst_steer = 0.0
     if steer_names:
-        steer = np.abs(_rows(channels, steer_names))
-        if not finite:
-            steer = np.where(np.isfinite(steer), steer, 0.0)
-        worst_steer = float(steer.max())
+        worst_steer = float(np.max(peak_abs(_columns(channels, steer_names))))
     rows = [
         a
         for a in static.axles
         if f"slip_{a.unit}_{a.index}" in channels and f"fz_{a.unit}_{a.index}" in channels
     ]
     if rows:
-        slips = _rows(channels, [f"slip_{a.unit}_{a.index}" for a in rows])
-        loads = _rows(channels, [f"fz_{a.unit}_{a.index}" for a in rows])
-        if finite:
-            ok = None
-            slips, loads = np.abs(slips), np.maximum(loads, 0.0)
-            present = np.full(len(rows), slips.shape[1] > 0)
-        else:
-            ok = np.isfinite(slips) & np.isfinite(loads)
-            slips = np.where(ok, np.abs(slips), 0.0)
-            loads = np.where(ok, np.maximum(loads, 0.0), 0.0)
-            present = ok.any(axis=1)
-        peaks = slips.max(axis=1)
+        slips, loads, ok, peaks, counts = slip_scan(
+            _columns(channels, [f"slip_{a.unit}_{a.index}" for a in rows]),
+            _columns(channels, [f"fz_{a.unit}_{a.index}" for a in rows]),
+        )
         limit_slip = math.tan(MAX_SLIP_ANGLE)
-        for row in np.flatnonzero(present & (peaks > limit_slip)):
+        for row in np.flatnonzero((counts > 0) & (peaks > limit_slip)):
             a = rows[row]
             if a.saturates:
                 beyond.append(
@@ -368,7 +361,7 @@ def _tyre_violations(
                         f"tan({math.degrees(MAX_SLIP_ANGLE):.0f} deg)",
                     )
                 )
-        beyond.extend(_linear_beyond(rows, slips, loads, None if ok is None else ok))
+        beyond.extend(_linear_beyond(rows, slips, loads, ok))
     out: list[str] = []
     if beyond:
         _, worst = max(beyond)
@@ -382,39 +375,47 @@ def _tyre_violations(
 
 
 def _linear_beyond(
-    rows: list[_Axle], slips: np.ndarray, loads: np.ndarray, ok: np.ndarray | None
+    rows: list[_Axle], slips: np.ndarray, loads: np.ndarray, ok: np.ndarray
 ) -> list[tuple[float, str]]:
     """Axles of a non-saturating law whose force ``C_alpha(F_z) |S_Y|`` exceeds friction
     ``mu F_z`` (with :data:`FRICTION_MARGIN`, plus 1 N): ``(demand / limit, message)`` at the
     worst sample of each. Axles of one law (equal tyres) are evaluated in one call."""
-    groups: dict[Any, list[int]] = {}
-    for row, a in enumerate(rows):
-        if not a.saturates:
-            groups.setdefault(_tyre_key(a.tyre), []).append(row)
     out: list[tuple[float, str]] = []
-    for members in groups.values():
+    for members in _linear_groups(tuple(rows)):
         tyre, friction = rows[members[0]].tyre, rows[members[0]].friction
-        s, f = slips[members], loads[members]
+        if members == list(range(members[0], members[-1] + 1)):
+            pick: Any = slice(members[0], members[-1] + 1)  # a view, no copy
+        else:
+            pick = members
+        s, f, mask = slips[pick], loads[pick], ok[pick]
         stiffness = np.asarray(tyre.cornering_stiffness(f.ravel()), dtype=float)
-        demand = stiffness.reshape(f.shape) * s
-        limit = (1.0 + FRICTION_MARGIN) * friction * f + 1.0
-        ratios = demand / limit
-        if ok is not None:
-            ratios = np.where(ok[members], ratios, -np.inf)
-        worst = np.argmax(ratios, axis=1)
+        worst, ratio, demand = worst_ratio(
+            stiffness.reshape(f.shape), s, f, mask, (1.0 + FRICTION_MARGIN) * friction
+        )
         for m, row in enumerate(members):
             j = int(worst[m])
-            if ratios[m, j] > 1.0:
+            if j >= 0 and ratio[m] > 1.0:
                 a = rows[row]
                 out.append(
                     (
-                        float(demand[m, j] / limit[m, j]),
+                        float(ratio[m]),
                         f"unit {a.unit} axle {a.index}: slip {float(s[m, j]):.3g} makes the "
-                        f"{type(a.tyre).__name__} law give {float(demand[m, j]):.4g} N, beyond "
+                        f"{type(a.tyre).__name__} law give {float(demand[m]):.4g} N, beyond "
                         f"friction mu F_z = {friction * float(f[m, j]):.4g} N",
                     )
                 )
     return out
+
+
+@functools.lru_cache(maxsize=256)
+def _linear_groups(rows: tuple[_Axle, ...]) -> list[list[int]]:
+    """Rows of the axles of a non-saturating law, grouped by equal tyres (computed once per
+    set of axles: hashing tyre laws costs more than the check)."""
+    groups: dict[Any, list[int]] = {}
+    for row, a in enumerate(rows):
+        if not a.saturates:
+            groups.setdefault(_tyre_key(a.tyre), []).append(row)
+    return list(groups.values())
 
 
 def _tyre_key(tyre: Any) -> Any:
@@ -426,29 +427,22 @@ def _tyre_key(tyre: Any) -> Any:
     return tyre
 
 
-def _friction_violation(
-    static: _Static, channels: Mapping[str, np.ndarray], finite: bool = False
-) -> list[str]:
+def _friction_violation(static: _Static, channels: Mapping[str, np.ndarray]) -> list[str]:
     n = len(static.masses)
     needed = [f"{c}_{i}" for i in range(n) for c in ("ax", "ay", "yaw")]
     if not all(key in channels for key in needed):
         return []
-    psi = _rows(channels, [f"yaw_{i}" for i in range(n)])
-    ax = _rows(channels, [f"ax_{i}" for i in range(n)])
-    ay = _rows(channels, [f"ay_{i}" for i in range(n)])
-    c, s = np.cos(psi), np.sin(psi)
-    m = np.asarray(static.masses)[:, None]
     # Newton: the horizontal tyre force on the combination over its mass (earth axes)
-    fx = (m * (ax * c - ay * s)).sum(axis=0)
-    fy = (m * (ax * s + ay * c)).sum(axis=0)
-    with np.errstate(invalid="ignore"):
-        acc = np.hypot(fx, fy) / sum(static.masses)
-    if not finite:
-        acc = acc[np.isfinite(acc)]
+    peak = peak_horizontal_acceleration(
+        _columns(channels, [f"yaw_{i}" for i in range(n)]),
+        _columns(channels, [f"ax_{i}" for i in range(n)]),
+        _columns(channels, [f"ay_{i}" for i in range(n)]),
+        np.asarray(static.masses, dtype=float),
+    )
     available = static.friction * _G
-    if acc.size and float(acc.max()) > (1.0 + FRICTION_MARGIN) * available:
+    if peak >= 0.0 and peak > (1.0 + FRICTION_MARGIN) * available:
         return [
-            f"horizontal acceleration of the combination reaches {float(acc.max()):.4g} m/s^2, "
+            f"horizontal acceleration of the combination reaches {peak:.4g} m/s^2, "
             f"beyond the available friction mu g = {available:.3g} m/s^2"
         ]
     return []
