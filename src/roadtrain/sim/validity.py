@@ -37,6 +37,7 @@ from typing import Any
 import numpy as np
 
 from roadtrain.errors import RoadtrainValidationError
+from roadtrain.quantities import quantity
 from roadtrain.sim.guard_scans import (
     peak_abs,
     peak_horizontal_acceleration,
@@ -231,7 +232,7 @@ class _Axle:
     index: int
     tyre: Any
     saturates: bool
-    friction: float
+    friction: float = quantity("-")
 
 
 @dataclass(frozen=True, slots=True)
@@ -240,8 +241,8 @@ class _Static:
 
     axles: tuple[_Axle, ...]
     masses: tuple[float, ...]
-    friction: float
     limits: tuple[float, ...]
+    friction: float = quantity("-")
 
 
 _STATIC: dict[int, tuple[Combination, _Static]] = {}
