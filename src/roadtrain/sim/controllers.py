@@ -169,7 +169,7 @@ class InLoopController(Protocol):
 
 
 # --- the one force allocation ---------------------------------------------------------------
-@njit
+@njit(inline="always")
 def add_allocated_force(u, first, n_axles, force, params, weights_at):  # type: ignore[no-untyped-def]
     """Add a longitudinal force demand ``force`` [N] to the axle force inputs
     ``u[first : first + n_axles]``: ``force * w_k`` with the drive weights
@@ -211,12 +211,12 @@ def acceleration_force(system: System, acceleration: np.ndarray) -> np.ndarray:
 
 
 # --- speed hold -------------------------------------------------------------------------------
-@njit
+@njit(inline="always")
 def _speed_hold_force(vx, integral, target, kp, ki, mass, constant, drag):  # type: ignore[no-untyped-def]
     return mass * kp * (target - vx) + mass * ki * integral + constant + drag * vx * abs(vx)
 
 
-@njit
+@njit(inline="always")
 def _integrate_error(t, vx, target, state, at):  # type: ignore[no-untyped-def]
     # state[at]: integral of the speed error; state[at + 1]: time of the last update (NaN: none)
     if state[at + 1] == state[at + 1]:
