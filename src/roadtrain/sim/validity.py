@@ -125,23 +125,62 @@ def _coupling_limit(combination: Combination, i: int) -> float:
     front_front, front_rear, front_width = front.body_box(purpose)
     rear_front, rear_rear, rear_width = rear.body_box(purpose)
     # both boxes in coordinates with the coupling point at the origin, x forward
-    towing_front = front_front - coupling.towing_x
-    towing_rear = front_rear - coupling.towing_x
-    towed_front = rear_front - coupling.towed_x
-    towed_rear = rear_rear - coupling.towed_x
+    return _box_pair_limit(
+        front_front - coupling.towing_x,
+        front_rear - coupling.towing_x,
+        0.5 * front_width,
+        rear_front - coupling.towed_x,
+        rear_rear - coupling.towed_x,
+        0.5 * rear_width,
+    )
+
+
+#: Articulation angles the jack-knife limit is searched over [rad] (0.5 deg steps).
+_ANGLES = np.radians(np.arange(0.5, 180.0, 0.5))
+
+
+@functools.lru_cache(maxsize=1024)
+def _box_pair_limit(
+    towing_front: float,
+    towing_rear: float,
+    towing_half: float,
+    towed_front: float,
+    towed_rear: float,
+    towed_half: float,
+) -> float:
+    """The smallest articulation of :data:`_ANGLES` at which the towed box, rotated about the
+    coupling point (the origin), touches the towing box; ``pi`` if none (every angle at once:
+    separating-axis test of the two rectangles, vectorised over the angles). Depends on the
+    geometry alone, so a payload sweep computes it once."""
     # the parts that do not already overlap in straight running (different heights)
     towing_part = (towing_front, max(towing_rear, towed_front))
     towed_part = (min(towed_front, towing_rear), towed_rear)
     if towing_part[0] <= towing_part[1] or towed_part[0] <= towed_part[1]:
         return math.pi
-    a = _box(*towing_part, 0.5 * front_width)
-    b0 = _box(*towed_part, 0.5 * rear_width)
-    for theta in np.radians(np.arange(0.5, 180.0, 0.5)):
-        c, s = math.cos(theta), math.sin(theta)
-        b = b0 @ np.array([[c, s], [-s, c]])
-        if _overlap(a, b):
-            return float(theta)
-    return math.pi
+    a = _box(*towing_part, towing_half)
+    b0 = _box(*towed_part, towed_half)
+    c, s = np.cos(_ANGLES)[:, None], np.sin(_ANGLES)[:, None]
+    # b0 @ [[c, s], [-s, c]] for every angle: vertices (angles, 4)
+    bx = b0[None, :, 0] * c - b0[None, :, 1] * s
+    by = b0[None, :, 0] * s + b0[None, :, 1] * c
+    separated = np.zeros(len(_ANGLES), dtype=bool)
+    # axes normal to the towing box's edges (fixed) ...
+    edges = np.roll(a, -1, axis=0) - a
+    for ex, ey in edges:
+        pa = a @ np.array([-ey, ex])
+        pb = bx * -ey + by * ex
+        separated |= (pa.max() <= pb.min(axis=1) + 1e-9) | (pb.max(axis=1) <= pa.min() + 1e-9)
+    # ... and to the rotated towed box's edges
+    for k in range(4):
+        ex = np.roll(bx, -1, axis=1)[:, k] - bx[:, k]
+        ey = np.roll(by, -1, axis=1)[:, k] - by[:, k]
+        pa = a[None, :, 0] * -ey[:, None] + a[None, :, 1] * ex[:, None]
+        pb = bx * -ey[:, None] + by * ex[:, None]
+        separated |= (pa.max(axis=1) <= pb.min(axis=1) + 1e-9) | (
+            pb.max(axis=1) <= pa.min(axis=1) + 1e-9
+        )
+    touching = np.flatnonzero(~separated)
+    return float(_ANGLES[touching[0]]) if touching.size else math.pi
 
 
 @functools.lru_cache(maxsize=256)

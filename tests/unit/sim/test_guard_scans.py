@@ -4,6 +4,7 @@ on random blocks with non-finite samples (a diverged run is judged on its finite
 from __future__ import annotations
 
 import numpy as np
+import pytest
 
 from roadtrain.sim.guard_scans import (
     peak_abs,
@@ -51,3 +52,32 @@ def test_horizontal_acceleration_is_newtons_second_law() -> None:
     acc = np.hypot(fx, fy) / masses.sum()
     assert np.isclose(peak_horizontal_acceleration(yaw, ax, ay, masses), np.nanmax(acc))
     assert peak_horizontal_acceleration(yaw[:0], ax[:0], ay[:0], masses) == -1.0
+
+
+def test_vectorised_jackknife_search_equals_the_angle_by_angle_test() -> None:
+    """The limit searched over all angles at once = the first angle (0.5 deg steps) at which
+    shapely finds the two rectangles intersecting with positive area (within one step: the
+    two judge exact touching differently), on random box pairs."""
+    pytest.importorskip("shapely")
+    from shapely import affinity
+    from shapely.geometry import box
+
+    from roadtrain.sim.validity import _box_pair_limit
+
+    rng = np.random.default_rng(2)
+    for _ in range(12):
+        towing_front, towing_half = rng.uniform(1.0, 6.0), rng.uniform(0.9, 1.4)
+        towed_rear, towed_half = -rng.uniform(4.0, 14.0), rng.uniform(0.9, 1.4)
+        towing_rear, towed_front = -rng.uniform(0.5, 3.0), rng.uniform(0.2, 0.9)
+        limit = _box_pair_limit(
+            towing_front, towing_rear, towing_half, towed_front, towed_rear, towed_half
+        )
+        a = box(max(towing_rear, towed_front), -towing_half, towing_front, towing_half)
+        b0 = box(towed_rear, -towed_half, min(towed_front, towing_rear), towed_half)
+        expected = np.pi
+        for deg in np.arange(0.5, 180.0, 0.5):
+            b = affinity.rotate(b0, deg, origin=(0.0, 0.0))
+            if a.intersection(b).area > 1e-9:
+                expected = np.radians(deg)
+                break
+        assert abs(limit - expected) <= np.radians(0.5) + 1e-12
