@@ -31,10 +31,19 @@ from __future__ import annotations
 import functools
 import math
 from collections.abc import Mapping
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
+from roadtrain.errors import RoadtrainValidationError
+from roadtrain.quantities import quantity
+from roadtrain.sim.guard_scans import (
+    peak_abs,
+    peak_horizontal_acceleration,
+    slip_scan,
+    worst_ratio,
+)
 from roadtrain.vehicle.combination import Combination, CouplingKind
 from roadtrain.vehicle.unit import UnitKind
 
@@ -102,40 +111,92 @@ def _overlap(a: np.ndarray, b: np.ndarray) -> bool:
     return True
 
 
+def _coupling_limit(combination: Combination, i: int) -> float:
+    """Geometric jack-knife limit of coupling ``i`` [rad] (:func:`jackknife_limit`)."""
+    coupling = combination.couplings[i]
+    if coupling.kind is CouplingKind.RIGID:
+        return math.inf
+    front, rear = combination.units[i], combination.units[i + 1]
+    if front.kind in (UnitKind.DOLLY, UnitKind.C_DOLLY):
+        # a dolly sits beneath the unit it carries: their plan-view boxes overlap at any
+        # angle without touching; the limit is the fifth wheel's own range
+        return FIFTH_WHEEL_RANGE
+    purpose = f"the geometric jack-knife limit of coupling {i}"
+    front_front, front_rear, front_width = front.body_box(purpose)
+    rear_front, rear_rear, rear_width = rear.body_box(purpose)
+    # both boxes in coordinates with the coupling point at the origin, x forward
+    return _box_pair_limit(
+        front_front - coupling.towing_x,
+        front_rear - coupling.towing_x,
+        0.5 * front_width,
+        rear_front - coupling.towed_x,
+        rear_rear - coupling.towed_x,
+        0.5 * rear_width,
+    )
+
+
+#: Articulation angles the jack-knife limit is searched over [rad] (0.5 deg steps).
+_ANGLES = np.radians(np.arange(0.5, 180.0, 0.5))
+
+
+@functools.lru_cache(maxsize=1024)
+def _box_pair_limit(
+    towing_front: float,
+    towing_rear: float,
+    towing_half: float,
+    towed_front: float,
+    towed_rear: float,
+    towed_half: float,
+) -> float:
+    """The smallest articulation of :data:`_ANGLES` at which the towed box, rotated about the
+    coupling point (the origin), touches the towing box; ``pi`` if none (every angle at once:
+    separating-axis test of the two rectangles, vectorised over the angles). Depends on the
+    geometry alone, so a payload sweep computes it once."""
+    # the parts that do not already overlap in straight running (different heights)
+    towing_part = (towing_front, max(towing_rear, towed_front))
+    towed_part = (min(towed_front, towing_rear), towed_rear)
+    if towing_part[0] <= towing_part[1] or towed_part[0] <= towed_part[1]:
+        return math.pi
+    a = _box(*towing_part, towing_half)
+    b0 = _box(*towed_part, towed_half)
+    c, s = np.cos(_ANGLES)[:, None], np.sin(_ANGLES)[:, None]
+    # b0 @ [[c, s], [-s, c]] for every angle: vertices (angles, 4)
+    bx = b0[None, :, 0] * c - b0[None, :, 1] * s
+    by = b0[None, :, 0] * s + b0[None, :, 1] * c
+    separated = np.zeros(len(_ANGLES), dtype=bool)
+    # axes normal to the towing box's edges (fixed) ...
+    edges = np.roll(a, -1, axis=0) - a
+    for ex, ey in edges:
+        pa = a @ np.array([-ey, ex])
+        pb = bx * -ey + by * ex
+        separated |= (pa.max() <= pb.min(axis=1) + 1e-9) | (pb.max(axis=1) <= pa.min() + 1e-9)
+    # ... and to the rotated towed box's edges
+    for k in range(4):
+        ex = np.roll(bx, -1, axis=1)[:, k] - bx[:, k]
+        ey = np.roll(by, -1, axis=1)[:, k] - by[:, k]
+        pa = a[None, :, 0] * -ey[:, None] + a[None, :, 1] * ex[:, None]
+        pb = bx * -ey[:, None] + by * ex[:, None]
+        separated |= (pa.max(axis=1) <= pb.min(axis=1) + 1e-9) | (
+            pb.max(axis=1) <= pa.min(axis=1) + 1e-9
+        )
+    touching = np.flatnonzero(~separated)
+    return float(_ANGLES[touching[0]]) if touching.size else math.pi
+
+
 @functools.lru_cache(maxsize=256)
 def _limits(combination: Combination) -> tuple[float, ...]:
+    return tuple(_coupling_limit(combination, i) for i in range(len(combination.couplings)))
+
+
+def _guard_limits(combination: Combination) -> tuple[float, ...]:
+    """The jack-knife limits the guards apply: ``inf`` (not judged) at a coupling whose bodies
+    have no box (dynamics-only units; the other ranges still apply)."""
     out = []
-    for i, coupling in enumerate(combination.couplings):
-        if coupling.kind is CouplingKind.RIGID:
+    for i in range(len(combination.couplings)):
+        try:
+            out.append(_coupling_limit(combination, i))
+        except RoadtrainValidationError:
             out.append(math.inf)
-            continue
-        front, rear = combination.units[i], combination.units[i + 1]
-        if front.kind in (UnitKind.DOLLY, UnitKind.C_DOLLY):
-            # a dolly sits beneath the unit it carries: their plan-view boxes overlap at any
-            # angle without touching; the limit is the fifth wheel's own range
-            out.append(FIFTH_WHEEL_RANGE)
-            continue
-        # both boxes in coordinates with the coupling point at the origin, x forward
-        towing_front = front.body_front - coupling.towing_x
-        towing_rear = front.body_rear - coupling.towing_x
-        towed_front = rear.body_front - coupling.towed_x
-        towed_rear = rear.body_rear - coupling.towed_x
-        # the parts that do not already overlap in straight running (different heights)
-        towing_part = (towing_front, max(towing_rear, towed_front))
-        towed_part = (min(towed_front, towing_rear), towed_rear)
-        if towing_part[0] <= towing_part[1] or towed_part[0] <= towed_part[1]:
-            out.append(math.pi)
-            continue
-        a = _box(*towing_part, 0.5 * front.body_width)
-        b0 = _box(*towed_part, 0.5 * rear.body_width)
-        limit = math.pi
-        for theta in np.radians(np.arange(0.5, 180.0, 0.5)):
-            c, s = math.cos(theta), math.sin(theta)
-            b = b0 @ np.array([[c, s], [-s, c]])
-            if _overlap(a, b):
-                limit = float(theta)
-                break
-        out.append(limit)
     return tuple(out)
 
 
@@ -149,7 +210,8 @@ def jackknife_limit(combination: Combination) -> tuple[float, ...]:
     (the tractor box ahead of the semitrailer's front face). A pair that can fold fully gets
     ``pi``. The boxes are symmetric about the centre line, so the limit holds for both signs.
     A dolly carries its towed unit above it, so a coupling behind a dolly gets the fifth
-    wheel's range :data:`FIFTH_WHEEL_RANGE` instead.
+    wheel's range :data:`FIFTH_WHEEL_RANGE` instead. A unit without a body box (dynamics only)
+    gets a clear error naming it (the run guards then skip that coupling's geometric limit).
     """
     # the limits depend on the plan-view geometry only: variants of other masses, CoG heights
     # or tyres (a sensitivity test) share one computation
@@ -200,7 +262,7 @@ def check_states(model: Any, xs: np.ndarray) -> list[str]:
     out: list[str] = []
     finite_rows = np.all(np.isfinite(xs), axis=1)
     n = model.n_units
-    limits = jackknife_limit(model.combination)
+    limits = _static(model.combination).limits
     for i, limit in enumerate(limits):
         peak = _max_abs(xs[finite_rows, 3 + i])
         if peak > limit:
@@ -218,6 +280,55 @@ def check_states(model: Any, xs: np.ndarray) -> list[str]:
     return out
 
 
+@dataclass(frozen=True, slots=True, eq=False)
+class _Axle:
+    """What the tyre guard needs of one axle (unit ``unit``, axle ``index`` within it)."""
+
+    unit: int
+    index: int
+    tyre: Any
+    saturates: bool
+    friction: float = quantity("-")
+
+
+@dataclass(frozen=True, slots=True)
+class _Static:
+    """The per-combination data of the guards (computed once per combination object)."""
+
+    axles: tuple[_Axle, ...]
+    masses: tuple[float, ...]
+    limits: tuple[float, ...]
+    friction: float = quantity("-")
+
+
+_STATIC: dict[int, tuple[Combination, _Static]] = {}
+
+
+def _static(combination: Combination) -> _Static:
+    """The guards' data of ``combination``, cached by identity (hashing a combination costs
+    more than the guards themselves)."""
+    entry = _STATIC.get(id(combination))
+    if entry is not None and entry[0] is combination:
+        return entry[1]
+    axles = tuple(
+        _Axle(i, k, axle.tyre, _saturates(axle.tyre), _friction(axle.tyre))
+        for i, unit in enumerate(combination.units)
+        for k, axle in enumerate(unit.axles)
+    )
+    static = _Static(
+        axles=axles,
+        masses=tuple(float(unit.mass) for unit in combination.units),
+        friction=max(axle.friction for axle in axles),
+        limits=_guard_limits(combination)
+        if not all(u.has_body_box for u in combination.units)
+        else jackknife_limit(combination),
+    )
+    if len(_STATIC) >= 256:
+        _STATIC.pop(next(iter(_STATIC)))
+    _STATIC[id(combination)] = (combination, static)
+    return static
+
+
 def check_channels(model: Any, channels: Mapping[str, np.ndarray], completed: bool) -> list[str]:
     """Every validity range the run left, as messages (empty: inside the model's range).
 
@@ -226,19 +337,26 @@ def check_channels(model: Any, channels: Mapping[str, np.ndarray], completed: bo
     model
         The model that produced the run (its ``combination``, ``n_units``, ``name``).
     channels
-        The run's channels (:mod:`roadtrain.models.channels` names).
+        The run's channels (:mod:`roadtrain.models.channels` names). A
+        :class:`~roadtrain.models.channels.Channels` mapping is judged from the arrays it is
+        built from where that suffices (finiteness), so only the channels a guard reads are
+        computed.
     completed
         Whether the run completed; a diverged run is judged on its finite samples and also
         reported for the non-finite ones elsewhere (its ``message``).
     """
     out: list[str] = []
     combination: Combination = model.combination
-    if completed:
+    static = _static(combination)
+    raw_finite = getattr(channels, "raw_finite", None)
+    # every channel finite, known from the recorded arrays: the guards need no masks
+    finite = raw_finite is not None and raw_finite() is True
+    if completed and not finite:
         bad = sorted(k for k, v in channels.items() if not np.all(np.isfinite(v)))
         if bad:
             out.append(f"non-finite values in channels {bad[:5]}")
     # articulation and reversing
-    for i, limit in enumerate(jackknife_limit(combination)):
+    for i, limit in enumerate(static.limits):
         key = f"articulation_{i}"
         if key in channels and _max_abs(channels[key]) > limit:
             out.append(
@@ -253,54 +371,54 @@ def check_channels(model: Any, channels: Mapping[str, np.ndarray], completed: bo
                 f"reversing (forward speed {float(np.min(vx)):.3g} m/s): the {model.name} model "
                 "does not support it"
             )
-    out.extend(_tyre_violations(combination, channels))
-    out.extend(_friction_violation(combination, channels))
+    out.extend(_tyre_violations(static, channels))
+    out.extend(_friction_violation(static, channels))
     return out
 
 
-def _tyre_violations(combination: Combination, channels: Mapping[str, np.ndarray]) -> list[str]:
+def _columns(channels: Mapping[str, np.ndarray], names: list[str]) -> np.ndarray:
+    """The named channels as the columns of ``(n_samples, len(names))``: a view of the recorded
+    block where the channels are one (:meth:`~roadtrain.models.channels.Channels.block`), else
+    stacked."""
+    block = getattr(channels, "block", None)
+    found = block(names) if block is not None else None
+    if found is not None:
+        return np.asarray(found, dtype=float)
+    return np.stack([np.asarray(channels[name], dtype=float) for name in names], axis=1)
+
+
+def _tyre_violations(static: _Static, channels: Mapping[str, np.ndarray]) -> list[str]:
     """Slip beyond each axle's tyre law range (one message, the worst axle named) and
-    road-wheel angles beyond the steering lock."""
+    road-wheel angles beyond the steering lock (compiled scans, :mod:`.guard_scans`)."""
     beyond: list[tuple[float, str]] = []  # (how far beyond, 1 = at the limit; description)
+    steer_names = [f"steer_{a.unit}_{a.index}" for a in static.axles]
+    steer_names = [name for name in steer_names if name in channels]
     worst_steer = 0.0
-    for i, unit in enumerate(combination.units):
-        for k, axle in enumerate(unit.axles):
-            steer = channels.get(f"steer_{i}_{k}")
-            if steer is not None:
-                worst_steer = max(worst_steer, _max_abs(steer))
-            slip = channels.get(f"slip_{i}_{k}")
-            fz = channels.get(f"fz_{i}_{k}")
-            if slip is None or fz is None:
-                continue
-            ok = np.isfinite(slip) & np.isfinite(fz)
-            s, f = np.abs(slip[ok]), np.maximum(fz[ok], 0.0)
-            if s.size == 0:
-                continue
-            tyre = axle.tyre
-            law = type(tyre).__name__
-            if _saturates(tyre):
-                ratio = float(s.max()) / math.tan(MAX_SLIP_ANGLE)
-                if ratio > 1.0:
-                    beyond.append(
-                        (
-                            ratio,
-                            f"unit {i} axle {k}: slip {float(s.max()):.3g} beyond the {law} "
-                            f"law's fitted range tan({math.degrees(MAX_SLIP_ANGLE):.0f} deg)",
-                        )
-                    )
-                continue
-            demand = np.asarray(tyre.cornering_stiffness(f), dtype=float) * s
-            limit = (1.0 + FRICTION_MARGIN) * _friction(tyre) * f + 1.0
-            j = int(np.argmax(demand / limit))
-            if demand[j] > limit[j]:
+    if steer_names:
+        worst_steer = float(np.max(peak_abs(_columns(channels, steer_names))))
+    rows = [
+        a
+        for a in static.axles
+        if f"slip_{a.unit}_{a.index}" in channels and f"fz_{a.unit}_{a.index}" in channels
+    ]
+    if rows:
+        slips, loads, ok, peaks, counts = slip_scan(
+            _columns(channels, [f"slip_{a.unit}_{a.index}" for a in rows]),
+            _columns(channels, [f"fz_{a.unit}_{a.index}" for a in rows]),
+        )
+        limit_slip = math.tan(MAX_SLIP_ANGLE)
+        for row in np.flatnonzero((counts > 0) & (peaks > limit_slip)):
+            a = rows[row]
+            if a.saturates:
                 beyond.append(
                     (
-                        float(demand[j] / limit[j]),
-                        f"unit {i} axle {k}: slip {float(s[j]):.3g} makes the {law} law give "
-                        f"{float(demand[j]):.4g} N, beyond friction mu F_z = "
-                        f"{_friction(tyre) * float(f[j]):.4g} N",
+                        float(peaks[row]) / limit_slip,
+                        f"unit {a.unit} axle {a.index}: slip {float(peaks[row]):.3g} beyond the "
+                        f"{type(a.tyre).__name__} law's fitted range "
+                        f"tan({math.degrees(MAX_SLIP_ANGLE):.0f} deg)",
                     )
                 )
+        beyond.extend(_linear_beyond(rows, slips, loads, ok))
     out: list[str] = []
     if beyond:
         _, worst = max(beyond)
@@ -313,26 +431,75 @@ def _tyre_violations(combination: Combination, channels: Mapping[str, np.ndarray
     return out
 
 
-def _friction_violation(combination: Combination, channels: Mapping[str, np.ndarray]) -> list[str]:
-    units = combination.units
-    needed = [f"{c}_{i}" for i in range(len(units)) for c in ("ax", "ay", "yaw")]
+def _linear_beyond(
+    rows: list[_Axle], slips: np.ndarray, loads: np.ndarray, ok: np.ndarray
+) -> list[tuple[float, str]]:
+    """Axles of a non-saturating law whose force ``C_alpha(F_z) |S_Y|`` exceeds friction
+    ``mu F_z`` (with :data:`FRICTION_MARGIN`, plus 1 N): ``(demand / limit, message)`` at the
+    worst sample of each. Axles of one law (equal tyres) are evaluated in one call."""
+    out: list[tuple[float, str]] = []
+    for members in _linear_groups(tuple(rows)):
+        tyre, friction = rows[members[0]].tyre, rows[members[0]].friction
+        if members == list(range(members[0], members[-1] + 1)):
+            pick: Any = slice(members[0], members[-1] + 1)  # a view, no copy
+        else:
+            pick = members
+        s, f, mask = slips[pick], loads[pick], ok[pick]
+        stiffness = np.asarray(tyre.cornering_stiffness(f.ravel()), dtype=float)
+        worst, ratio, demand = worst_ratio(
+            stiffness.reshape(f.shape), s, f, mask, (1.0 + FRICTION_MARGIN) * friction
+        )
+        for m, row in enumerate(members):
+            j = int(worst[m])
+            if j >= 0 and ratio[m] > 1.0:
+                a = rows[row]
+                out.append(
+                    (
+                        float(ratio[m]),
+                        f"unit {a.unit} axle {a.index}: slip {float(s[m, j]):.3g} makes the "
+                        f"{type(a.tyre).__name__} law give {float(demand[m]):.4g} N, beyond "
+                        f"friction mu F_z = {friction * float(f[m, j]):.4g} N",
+                    )
+                )
+    return out
+
+
+@functools.lru_cache(maxsize=256)
+def _linear_groups(rows: tuple[_Axle, ...]) -> list[list[int]]:
+    """Rows of the axles of a non-saturating law, grouped by equal tyres (computed once per
+    set of axles: hashing tyre laws costs more than the check)."""
+    groups: dict[Any, list[int]] = {}
+    for row, a in enumerate(rows):
+        if not a.saturates:
+            groups.setdefault(_tyre_key(a.tyre), []).append(row)
+    return list(groups.values())
+
+
+def _tyre_key(tyre: Any) -> Any:
+    """Tyres equal as values share one evaluation (identity for an unhashable law)."""
+    try:
+        hash(tyre)
+    except TypeError:
+        return id(tyre)
+    return tyre
+
+
+def _friction_violation(static: _Static, channels: Mapping[str, np.ndarray]) -> list[str]:
+    n = len(static.masses)
+    needed = [f"{c}_{i}" for i in range(n) for c in ("ax", "ay", "yaw")]
     if not all(key in channels for key in needed):
         return []
-    fx = np.zeros_like(channels["ay_0"], dtype=float)
-    fy = np.zeros_like(fx)
-    total = 0.0
-    for i, unit in enumerate(units):
-        psi, ax, ay = channels[f"yaw_{i}"], channels[f"ax_{i}"], channels[f"ay_{i}"]
-        fx = fx + unit.mass * (ax * np.cos(psi) - ay * np.sin(psi))
-        fy = fy + unit.mass * (ax * np.sin(psi) + ay * np.cos(psi))
-        total += unit.mass
-    acc = np.hypot(fx, fy) / total
-    acc = acc[np.isfinite(acc)]
-    mu = max(_friction(axle.tyre) for unit in units for axle in unit.axles)
-    available = mu * _G
-    if acc.size and float(acc.max()) > (1.0 + FRICTION_MARGIN) * available:
+    # Newton: the horizontal tyre force on the combination over its mass (earth axes)
+    peak = peak_horizontal_acceleration(
+        _columns(channels, [f"yaw_{i}" for i in range(n)]),
+        _columns(channels, [f"ax_{i}" for i in range(n)]),
+        _columns(channels, [f"ay_{i}" for i in range(n)]),
+        np.asarray(static.masses, dtype=float),
+    )
+    available = static.friction * _G
+    if peak >= 0.0 and peak > (1.0 + FRICTION_MARGIN) * available:
         return [
-            f"horizontal acceleration of the combination reaches {float(acc.max()):.4g} m/s^2, "
+            f"horizontal acceleration of the combination reaches {peak:.4g} m/s^2, "
             f"beyond the available friction mu g = {available:.3g} m/s^2"
         ]
     return []

@@ -150,7 +150,11 @@ def _vehicle_section(report: AssessmentReport) -> Section:
                 "mass [t]": u.mass / 1000.0,
                 "CoG x [m]": u.cog_x,
                 "CoG height [m]": u.cog_height,
-                "body [m]": f"{u.body_front:+.2f} to {u.body_rear:+.2f}",
+                "body [m]": (
+                    f"{u.body_front:+.2f} to {u.body_rear:+.2f}"
+                    if u.body_front is not None and u.body_rear is not None
+                    else "none (dynamics only)"
+                ),
                 "body width [m]": u.body_width,
                 "axles at [m]": ", ".join(f"{a.position:+.2f}" for a in u.axles),
             }

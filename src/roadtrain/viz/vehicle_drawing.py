@@ -53,6 +53,16 @@ def unit_offsets(combination: Combination) -> list[float]:
     return offsets
 
 
+def _front(unit: Any) -> float:
+    """Body front of ``unit`` [m]; a clear error for a dynamics-only unit (no body box)."""
+    return unit.body_box("the dimensioned vehicle drawing")[0]
+
+
+def _rear(unit: Any) -> float:
+    """Body rear of ``unit`` [m]; a clear error for a dynamics-only unit (no body box)."""
+    return unit.body_box("the dimensioned vehicle drawing")[1]
+
+
 def dimensions(combination: Combination) -> list[Dimension]:
     """The dimension lines of the drawing (rows: 0 body lengths, 1 axle spacings, 2 coupling
     positions, 3 overall length)."""
@@ -62,9 +72,9 @@ def dimensions(combination: Combination) -> list[Dimension]:
         out.append(
             Dimension(
                 f"unit {i} body length",
-                x0 + u.body_rear,
-                x0 + u.body_front,
-                u.body_front - u.body_rear,
+                x0 + _rear(u),
+                x0 + _front(u),
+                _front(u) - _rear(u),
                 0,
             )
         )
@@ -93,8 +103,8 @@ def dimensions(combination: Combination) -> list[Dimension]:
                     2,
                 )
             )
-    front = max(x0 + u.body_front for u, x0 in zip(combination.units, offsets, strict=True))
-    rear = min(x0 + u.body_rear for u, x0 in zip(combination.units, offsets, strict=True))
+    front = max(x0 + _front(u) for u, x0 in zip(combination.units, offsets, strict=True))
+    rear = min(x0 + _rear(u) for u, x0 in zip(combination.units, offsets, strict=True))
     out.append(Dimension("overall length", rear, front, front - rear, 3))
     return out
 
@@ -145,7 +155,7 @@ def vehicle_drawing(combination: Combination) -> tuple[Any, list[Dimension]]:
     half_widths = [0.5 * u.body_width for u in combination.units]
     for i, (u, x0) in enumerate(zip(combination.units, offsets, strict=True)):
         colour = colours[i % len(colours)]
-        xs = [x0 + u.body_rear, x0 + u.body_front, x0 + u.body_front, x0 + u.body_rear]
+        xs = [x0 + _rear(u), x0 + _front(u), x0 + _front(u), x0 + _rear(u)]
         bottom = 2 * _WHEEL + 0.1 * i
         fig.add_scatter(
             x=[*xs, xs[0]],
