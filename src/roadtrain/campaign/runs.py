@@ -16,7 +16,9 @@ Built-in kinds (:class:`RunKind`):
     Parameters: ``seed`` (int), ``duration`` [s] (10), ``n_vehicles`` (20). Metrics: the seed's
     :class:`~roadtrain.tsp.campaign.SeedOutcome` (``collided``, ``left_road``, ``min_gap`` [m],
     ``min_road_margin`` [m], ``fallback_cycles``, ``candidates_checked``,
-    ``tractor_only_missed``, ``manoeuvres`` joined by ``,``), so the safety campaign of the
+    ``tractor_only_missed``, ``cycles``, ``tractor_only_conflicts``, ``tractor_only_worst_gap``
+    [m], and ``manoeuvres``, ``lead_gaps`` [s], ``lag_gaps`` [s], ``lane_change_speeds`` [m/s]
+    joined by ``,``: :func:`~roadtrain.tsp.campaign.outcome_row`), so the safety campaign of the
     traffic situation prediction scales out, resumes and records failures like any campaign.
 
 ``load_scale`` is the load case: the mass and yaw inertia of every towed unit (units 1..n-1)
@@ -142,9 +144,7 @@ def pbs_assessment(**params: Any) -> Row:
 
 def tsp_safety(**params: Any) -> Row:
     """One seeded random highway scenario driven by the traffic situation prediction."""
-    from dataclasses import asdict
-
-    from roadtrain.tsp.campaign import safety_campaign
+    from roadtrain.tsp.campaign import outcome_row, safety_campaign
 
     _check_known(params, {"seed", "duration", "n_vehicles"}, RunKind.TSP_SAFETY.value)
     if "seed" not in params:
@@ -154,10 +154,7 @@ def tsp_safety(**params: Any) -> Row:
         duration=float(params.get("duration", 10.0)),
         n_vehicles=int(params.get("n_vehicles", 20)),
     ).outcomes[0]
-    row: Row = asdict(outcome)
-    row["manoeuvres"] = ",".join(outcome.manoeuvres)
-    row["scenario"] = outcome.scenario
-    return row
+    return outcome_row(outcome)
 
 
 _BUILT_IN: dict[RunKind, Callable[..., Row]] = {

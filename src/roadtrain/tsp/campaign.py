@@ -3,31 +3,64 @@
 Every seed is a :func:`~roadtrain.tsp.scenarios.random_highway` scenario (density, speeds, a
 cut-in, a braking leader). The campaign records, per seed, collisions of any unit of the subject
 vehicle (ground truth: plant unit boxes against the traffic's boxes after every cycle), road
-departures, the worst margins, and how many candidate predictions a checker that sees only the
-tractor's box would have passed although a trailer's body came within the gap margin of a road
-user (the thesis's argument for checking every unit, measured). Failing seeds are written to a
-JSON file that :func:`replay` runs again.
+departures, the worst margins, the lead and lag gaps accepted at every lane-change start
+(:mod:`roadtrain.tsp.gaps`, next to the simulator study's LVC drivers), and the same cycles judged
+by a checker that sees only the tractor's box (:mod:`roadtrain.tsp.tractor_only`): how many
+conflicts it misses that the every-unit check catches (the thesis's argument for checking every
+unit, measured). Failing seeds are written to a JSON file that :func:`replay` runs again.
+
+The full campaign (10,000 seeds) is one command, through the campaign layer (resumable, Parquet
+per run, Dask workers)::
+
+    roadtrain campaign campaigns/tsp-safety-10000.yaml --out runs/tsp-safety --workers 2
+    python -m roadtrain.tsp.campaign --table runs/tsp-safety   # the tables of the figures
+
+or, in one process, ``python -m roadtrain.tsp.campaign --seeds 10000``.
 """
 
 from __future__ import annotations
 
 import json
-from collections.abc import Callable, Iterable
-from dataclasses import asdict, dataclass, field
+from collections.abc import Callable, Iterable, Mapping
+from dataclasses import asdict, dataclass, field, fields
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
+from roadtrain.errors import RoadtrainValidationError
 from roadtrain.tsp.config import TSPConfig
-from roadtrain.tsp.scenarios import random_highway, run
+from roadtrain.tsp.gaps import SIMULATOR_STUDY, RecordingTraffic, accepted_gaps, gap_table
+from roadtrain.tsp.predictor import CycleResult
+from roadtrain.tsp.scenarios import Scenario, random_highway, run
+from roadtrain.tsp.tractor_only import judge_tractor_only
 
-__all__ = ["SeedOutcome", "CampaignResult", "safety_campaign", "replay"]
+__all__ = [
+    "CampaignResult",
+    "SeedOutcome",
+    "drive_seed",
+    "outcome_from_row",
+    "outcome_row",
+    "read_campaign",
+    "replay",
+    "report",
+    "safety_campaign",
+]
 
 
 @dataclass(frozen=True, slots=True)
 class SeedOutcome:
-    """One seed's outcome: conflicts, worst margins and the tractor-only checker's misses."""
+    """One seed's outcome: conflicts, worst margins, accepted gaps and the tractor-only
+    checker's misses.
+
+    ``tractor_only_missed`` counts candidate predictions the tractor-only check passes though a
+    unit comes within the gap margin of a road user (``candidates_checked`` candidate
+    predictions in all); ``tractor_only_conflicts`` the cycles at which the candidate the
+    tractor-only arbiter would have driven has such a conflict (``cycles`` in all); the
+    every-unit check catches every one of them. ``lead_gaps``/``lag_gaps`` are the time gaps
+    accepted at each lane-change start (:mod:`roadtrain.tsp.gaps`; ``inf``: nobody that way),
+    ``lane_change_speeds`` the subject's speed then.
+    """
 
     seed: int
     scenario: str
@@ -39,6 +72,13 @@ class SeedOutcome:
     candidates_checked: int
     tractor_only_missed: int
     manoeuvres: tuple[str, ...]
+    cycles: int = 0
+    tractor_only_conflicts: int = 0
+    tractor_only_worst_gap: float = field(default=float("inf"), metadata={"unit": "m"})
+    every_unit_worst_gap: float = field(default=float("inf"), metadata={"unit": "m"})
+    lead_gaps: tuple[float, ...] = field(default=(), metadata={"unit": "s"})
+    lag_gaps: tuple[float, ...] = field(default=(), metadata={"unit": "s"})
+    lane_change_speeds: tuple[float, ...] = field(default=(), metadata={"unit": "m/s"})
 
     @property
     def failed(self) -> bool:
@@ -69,21 +109,80 @@ class CampaignResult:
             sum(o.candidates_checked for o in self.outcomes),
         )
 
+    def checker_table(self) -> list[dict[str, Any]]:
+        """Acceptance 5: the campaign judged by the every-unit check and by the tractor-only
+        check. Per checker: cycles judged, cycles at which the manoeuvre it would drive has a
+        conflict it does not see (missed), candidate predictions it passes with such a
+        conflict, the seeds with a missed conflict, and the least predicted gap of any unit of
+        the candidates it would drive [m] (to the users' boxes as the predictor checks them,
+        stretched forward by the time gap)."""
+        cycles = sum(o.cycles for o in self.outcomes)
+        checked = sum(o.candidates_checked for o in self.outcomes)
+        missed_cycles = sum(o.tractor_only_conflicts for o in self.outcomes)
+        missed_cands = sum(o.tractor_only_missed for o in self.outcomes)
+        seeds = sum(1 for o in self.outcomes if o.tractor_only_conflicts)
+        worst = min((o.tractor_only_worst_gap for o in self.outcomes), default=float("inf"))
+        return [
+            {"checker": "every unit", "cycles": cycles, "candidates": checked,
+             "missed_cycles": 0, "missed_candidates": 0, "seeds_missed": 0,
+             "least_gap_driven_m": min((o.every_unit_worst_gap for o in self.outcomes),
+                                       default=float("inf"))},
+            {"checker": "tractor box only", "cycles": cycles, "candidates": checked,
+             "missed_cycles": missed_cycles, "missed_candidates": missed_cands,
+             "seeds_missed": seeds, "least_gap_driven_m": worst},
+        ]  # fmt: skip
+
+    def gap_table(self) -> list[dict[str, Any]]:
+        """The lead and lag gaps accepted at every lane-change start of the campaign, beside the
+        simulator study's LVC drivers (:func:`roadtrain.tsp.gaps.gap_table`)."""
+        from roadtrain.tsp.gaps import AcceptedGap
+
+        gaps = [
+            AcceptedGap(time=0.0, manoeuvre="", target_lane=0, speed=v, lead_distance=np.nan,
+                        lag_distance=np.nan, lead_gap=a, lag_gap=b, lag_speed=np.nan)
+            for o in self.outcomes
+            for a, b, v in zip(o.lead_gaps, o.lag_gaps, o.lane_change_speeds, strict=True)
+        ]  # fmt: skip
+        return gap_table(gaps)
+
     def table(self) -> list[dict[str, Any]]:
         """One record per seed (for a DataFrame or a printed table)."""
         return [asdict(o) for o in self.outcomes]
 
 
-def _outcome(seed: int, scenario: str, result: Any, gap_margin: float) -> SeedOutcome:
+def drive_seed(
+    scn: Scenario,
+    *,
+    config: TSPConfig,
+    duration: float,
+    seed: int = -1,
+    traffic: Any = None,
+) -> tuple[SeedOutcome, Any]:
+    """Drive ``scn`` and judge it: the outcome (conflicts, margins, accepted gaps, the
+    tractor-only checker's misses) and the :class:`~roadtrain.tsp.loop.DriveResult`.
+
+    ``traffic`` overrides the scenario's traffic backend (e.g. a SUMO one)."""
+    recorder = RecordingTraffic(scn.traffic(scn.road) if traffic is None else traffic)
+    judged = []
+
+    def judge(_time: float, cycle: CycleResult) -> None:
+        judged.append(judge_tractor_only(cycle, config.gap_margin))
+
+    result = run(scn, config=config, duration=duration, progress=judge, traffic=recorder)
+    lane_ids = scn.samples().lane_ids
+    gaps = accepted_gaps(
+        scn.road, result.chosen, [lane_ids[int(k)] for k in result.lane], recorder.records
+    )
     log = result.log
     missed = sum(
         1
         for rec in log
-        if rec["min_gap_tractor"] >= gap_margin and rec["min_gap_any_unit"] < gap_margin
+        if rec["min_gap_tractor"] >= config.gap_margin
+        and rec["min_gap_any_unit"] < config.gap_margin
     )
-    return SeedOutcome(
+    outcome = SeedOutcome(
         seed=seed,
-        scenario=scenario,
+        scenario=scn.id,
         collided=result.collided,
         left_road=result.left_road,
         min_gap=float(np.min(result.actual_gap)) if result.actual_gap.size else float("inf"),
@@ -92,7 +191,15 @@ def _outcome(seed: int, scenario: str, result: Any, gap_margin: float) -> SeedOu
         candidates_checked=len(log),
         tractor_only_missed=missed,
         manoeuvres=tuple(result.manoeuvres()),
+        cycles=len(judged),
+        tractor_only_conflicts=sum(j.count for j in judged),
+        tractor_only_worst_gap=min((j.worst_gap for j in judged), default=float("inf")),
+        every_unit_worst_gap=min((j.every_unit_gap for j in judged), default=float("inf")),
+        lead_gaps=tuple(g.lead_gap for g in gaps),
+        lag_gaps=tuple(g.lag_gap for g in gaps),
+        lane_change_speeds=tuple(g.speed for g in gaps),
     )
+    return outcome, result
 
 
 def safety_campaign(
@@ -110,8 +217,7 @@ def safety_campaign(
     outcomes = []
     for seed in seeds:
         scn = random_highway(int(seed), n_vehicles=n_vehicles)
-        result = run(scn, config=cfg, duration=duration)
-        out = _outcome(int(seed), scn.id, result, cfg.gap_margin)
+        out, _ = drive_seed(scn, config=cfg, duration=duration, seed=int(seed))
         outcomes.append(out)
         if progress is not None:
             progress(out)
@@ -132,14 +238,93 @@ def replay(failures_file: Path, *, config: TSPConfig | None = None) -> CampaignR
     cfg = config or TSPConfig()
     for rec in records:
         scn = random_highway(int(rec["seed"]), n_vehicles=int(rec["n_vehicles"]))
-        result = run(scn, config=cfg, duration=float(rec["duration"]))
-        outcomes.append(_outcome(int(rec["seed"]), scn.id, result, cfg.gap_margin))
+        out, _ = drive_seed(scn, config=cfg, duration=float(rec["duration"]), seed=int(rec["seed"]))
+        outcomes.append(out)
     return CampaignResult(tuple(outcomes))
+
+
+_TUPLES = ("manoeuvres", "lead_gaps", "lag_gaps", "lane_change_speeds")
+
+
+def outcome_row(outcome: SeedOutcome) -> dict[str, Any]:
+    """``outcome`` as a flat row of numbers, strings and booleans (the campaign layer's run
+    row): the tuples joined by ``,`` (floats as ``repr``, so a row reads back exactly)."""
+    row = asdict(outcome)
+    for key in _TUPLES:
+        row[key] = ",".join(str(v) if key == "manoeuvres" else repr(float(v)) for v in row[key])
+    return row
+
+
+def outcome_from_row(row: Mapping[Any, Any]) -> SeedOutcome:
+    """The :class:`SeedOutcome` of a row written by :func:`outcome_row` (extra keys ignored)."""
+    names = [f.name for f in fields(SeedOutcome)]
+    values: dict[str, Any] = {}
+    for name in names:
+        value = row[name]
+        if name in _TUPLES:
+            parts = [p for p in str(value).split(",") if p]
+            value = tuple(parts) if name == "manoeuvres" else tuple(float(p) for p in parts)
+        elif isinstance(value, np.generic):
+            value = value.item()
+        values[name] = value
+    return SeedOutcome(**values)
+
+
+def read_campaign(directory: Path) -> CampaignResult:
+    """The outcomes recorded by the campaign layer in ``directory`` (``roadtrain campaign
+    ... --out directory`` with the ``tsp-safety`` run kind; rows with an error are skipped)."""
+    import pandas as pd
+
+    files = sorted((Path(directory) / "runs").glob("*.parquet"))
+    if not files:
+        raise RoadtrainValidationError("directory", str(directory), "holds no runs/*.parquet")
+    rows = pd.concat([pd.read_parquet(f) for f in files], ignore_index=True)
+    rows = rows[rows["status"] == "ok"].sort_values("seed")
+    return CampaignResult(tuple(outcome_from_row(r) for r in rows.to_dict("records")))
+
+
+def report(campaign: CampaignResult) -> str:
+    """The campaign's figures as text: conflicts, worst margins, the checker table (acceptance
+    5) and the accepted gaps beside the simulator study."""
+    lines = [f"{len(campaign.outcomes)} seeds, {len(campaign.failures)} failing "
+             f"(collisions {sum(o.collided for o in campaign.outcomes)}, road departures "
+             f"{sum(o.left_road for o in campaign.outcomes)})"]  # fmt: skip
+    if campaign.failures:
+        lines.append("failing seeds: " + " ".join(str(o.seed) for o in campaign.failures))
+    lines.append("worst margins (seed, least gap to any road user [m], least road margin [m]):")
+    for o in campaign.worst(10):
+        lines.append(
+            f"  {o.seed:6d}  {o.min_gap:8.3f}  {o.min_road_margin:8.3f}  {'/'.join(o.manoeuvres)}"
+        )
+    least_road = min((o.min_road_margin for o in campaign.outcomes), default=float("inf"))
+    lines.append(f"least road margin over all seeds: {least_road:.3f} m")
+    lines.append("checker           cycles  candidates  missed cycles  missed candidates  "
+                 "seeds  least predicted gap of what it drives [m]")  # fmt: skip
+    for r in campaign.checker_table():
+        lines.append(
+            f"{r['checker']:<16s}  {r['cycles']:6d}  {r['candidates']:10d}  "
+            f"{r['missed_cycles']:13d}  {r['missed_candidates']:17d}  {r['seeds_missed']:5d}  "
+            f"{r['least_gap_driven_m']:8.3f}"
+        )
+    lines.append(
+        "accepted gaps at lane-change start [s] (TSP) vs LVC drivers in the simulator study "
+        f"(lead {SIMULATOR_STUDY['lead_s']} s, lag {SIMULATOR_STUDY['lag_s']} s at "
+        f"{SIMULATOR_STUDY['speed_mps']} m/s):"
+    )
+    for r in campaign.gap_table():
+        lines.append(
+            f"  {r['gap']:<4s} n={r['lane_changes']} (with a road user {r['with_user']})  "
+            f"min {r['min_s']:.2f}  median {r['median_s']:.2f}  mean {r['mean_s']:.2f}  "
+            f"at mean {r['mean_speed_mps']:.1f} m/s;  study {r['study_s']:.2f}"
+        )
+    return "\n".join(lines)
 
 
 def main(argv: list[str] | None = None) -> None:
     """``python -m roadtrain.tsp.campaign --seeds 10000 --duration 10 --failures failed.json``:
-    the full campaign; prints the worst margins and the tractor-only checker's misses."""
+    the full campaign in one process; ``--table DIR`` prints the figures of a campaign run by
+    the campaign layer instead (``roadtrain campaign campaigns/tsp-safety-10000.yaml --out
+    DIR``); ``--replay failed.json`` runs saved failing seeds again."""
     import argparse
 
     ap = argparse.ArgumentParser(prog="python -m roadtrain.tsp.campaign")
@@ -147,21 +332,27 @@ def main(argv: list[str] | None = None) -> None:
     ap.add_argument("--first", type=int, default=0)
     ap.add_argument("--duration", type=float, default=10.0)
     ap.add_argument("--failures", type=Path, default=Path("tsp_failed_seeds.json"))
+    ap.add_argument("--table", type=Path, default=None, help="campaign-layer output folder")
+    ap.add_argument("--replay", type=Path, default=None, help="failing seeds file to replay")
     args = ap.parse_args(argv)
-    campaign = safety_campaign(
-        range(args.first, args.first + args.seeds),
-        duration=args.duration,
-        failures_file=args.failures,
-    )
-    print(f"{len(campaign.outcomes)} seeds, {len(campaign.failures)} failing")
-    print("worst margins (seed, least gap to any road user [m], least road margin [m]):")
-    for o in campaign.worst(10):
-        print(
-            f"  {o.seed:6d}  {o.min_gap:8.3f}  {o.min_road_margin:8.3f}  {'/'.join(o.manoeuvres)}"
+    if args.table is not None:
+        campaign = read_campaign(args.table)
+        records = [
+            {"seed": o.seed, "scenario": o.scenario, "duration": args.duration,
+             "n_vehicles": 20}
+            for o in campaign.failures
+        ]  # fmt: skip
+        if records:
+            args.failures.write_text(json.dumps(records, indent=1))
+    elif args.replay is not None:
+        campaign = replay(args.replay)
+    else:
+        campaign = safety_campaign(
+            range(args.first, args.first + args.seeds),
+            duration=args.duration,
+            failures_file=args.failures,
         )
-    missed, checked = campaign.tractor_only_missed()
-    print(f"tractor-box-only checker: {missed} of {checked} candidate predictions passed that a")
-    print("trailer's body brought within the gap margin of a road user")
+    print(report(campaign))
 
 
 if __name__ == "__main__":

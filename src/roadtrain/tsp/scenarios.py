@@ -244,9 +244,13 @@ def run(
     options: LoopOptions | None = None,
     duration: float | None = None,
     progress: Callable[[float, CycleResult], None] | None = None,
+    traffic: Any = None,
 ) -> DriveResult:
     """Drive scenario ``scn`` with the TSP: the shipped ``combination``, the ``plant`` model
-    (``"one_track"`` or ``"two_track"``), for ``duration`` [s] (default the scenario's)."""
+    (``"one_track"`` or ``"two_track"``), for ``duration`` [s] (default the scenario's).
+
+    ``traffic`` is the traffic backend to drive in (default ``scn.traffic(scn.road)``; e.g. a
+    :class:`~roadtrain.tsp.gaps.RecordingTraffic` around it)."""
     from roadtrain.models import OneTrackModel
     from roadtrain.models.two_track import TwoTrackModel
     from roadtrain.parameter_sets import load_combination
@@ -263,7 +267,7 @@ def run(
     predictor = TrafficSituationPredictor(model, scn.samples(), config=config)
     loop = DriveLoop(
         predictor,
-        scn.traffic(scn.road),
+        scn.traffic(scn.road) if traffic is None else traffic,
         plant=plant_model,
         lane_id=scn.lane_id,
         speed=scn.speed,

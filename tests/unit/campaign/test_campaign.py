@@ -222,9 +222,7 @@ def test_campaign_command_reports_a_bad_spec_without_a_traceback(tmp_path: Path)
 def test_tsp_safety_campaign_runs_through_the_campaign_runner(tmp_path: Path) -> None:
     # issue 13: the TSP safety campaign runs through the campaign layer; its rows equal the
     # TSP package's own safety campaign for the same seeds (no physics of its own)
-    from dataclasses import asdict
-
-    from roadtrain.tsp.campaign import safety_campaign
+    from roadtrain.tsp.campaign import outcome_from_row, outcome_row, safety_campaign
 
     spec = parse_spec(
         {
@@ -237,8 +235,9 @@ def test_tsp_safety_campaign_runs_through_the_campaign_runner(tmp_path: Path) ->
     assert table["status"].tolist() == ["ok", "ok"]
     direct = safety_campaign([3, 4], duration=1.0, n_vehicles=8).outcomes
     for k, outcome in enumerate(direct):
-        expected = asdict(outcome)
-        expected["manoeuvres"] = ",".join(outcome.manoeuvres)
+        expected = outcome_row(outcome)
         for key, value in expected.items():
             assert table[key][k] == value, key
+        # and the row reads back to the same outcome (the 10,000-seed report reads the rows)
+        assert outcome_from_row(table.iloc[k].to_dict()) == outcome
         assert not table["collided"][k] and not table["left_road"][k]
