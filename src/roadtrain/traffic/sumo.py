@@ -8,6 +8,12 @@ subject vehicle is a SUMO vehicle that SUMO does not drive: each step it is plac
 ``vehicle.moveToXY(keepRoute=2)`` at the front of its first box (SUMO's vehicle position is the
 front bumper) with its heading and speed, then SUMO steps.
 
+Scripted situations (a cut-in, a braking leader, a vehicle held at a speed) are TraCI
+commands at stated times: :class:`SumoLaneChange` (``vehicle.changeLane``, lateral movement over
+``lane_change_duration`` when that is set) and :class:`SumoSpeed` (``vehicle.setSpeed``, or
+``vehicle.slowDown`` over a duration, then held). A road user named by a command makes no lane
+change of its own (lane-change mode 0: only TraCI's).
+
 libsumo runs in-process and holds one simulation per process: close one backend before starting
 the next.
 """
@@ -17,14 +23,16 @@ from __future__ import annotations
 import math
 import subprocess
 import tempfile
+from collections.abc import Sequence
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 from xml.etree import ElementTree as ET
 
 import numpy as np
 
-from roadtrain.errors import RoadtrainError
-from roadtrain.quantities import check_positive
+from roadtrain.errors import RoadtrainError, RoadtrainValidationError
+from roadtrain.quantities import check_nonnegative, check_positive, quantity
 from roadtrain.road import Road
 from roadtrain.traffic.kernel import AMAX, DELTA, S0, TH, V0, B
 from roadtrain.traffic.lane_table import LaneTable
@@ -34,7 +42,7 @@ from roadtrain.traffic.population import TrafficPopulation
 from roadtrain.traffic.subject import FrenetTracker, SubjectVehicle
 from roadtrain.traffic.vehicles import VehicleClass
 
-__all__ = ["SumoTraffic", "build_network", "sumo_angle"]
+__all__ = ["SumoLaneChange", "SumoSpeed", "SumoTraffic", "build_network", "sumo_angle"]
 
 _VCLASS = {
     VehicleClass.CAR: "passenger",
@@ -44,6 +52,38 @@ _VCLASS = {
     VehicleClass.LVC: "trailer",
 }
 SUBJECT_ID = "subject"
+
+
+@dataclass(frozen=True, slots=True, kw_only=True)
+class SumoLaneChange:
+    """At ``time`` [s], road user ``vehicle`` (its index in the population) changes into lane
+    ``lane_id`` (a road lane id) whatever the others do, and stays there."""
+
+    time: float = quantity("s")
+    vehicle: int
+    lane_id: int
+
+    def __post_init__(self) -> None:
+        check_nonnegative("time", self.time)
+
+
+@dataclass(frozen=True, slots=True, kw_only=True)
+class SumoSpeed:
+    """From ``time`` [s], road user ``vehicle`` goes to ``speed`` [m/s]: at once
+    (``duration`` 0) or linearly over ``duration`` [s], then holds it."""
+
+    time: float = quantity("s")
+    vehicle: int
+    speed: float = quantity("m/s")
+    duration: float = quantity("s", default=0.0)
+
+    def __post_init__(self) -> None:
+        check_nonnegative("time", self.time)
+        check_nonnegative("speed", self.speed)
+        check_nonnegative("duration", self.duration)
+
+
+SumoCommand = SumoLaneChange | SumoSpeed
 
 
 def _sumo_home() -> Path:
@@ -104,6 +144,11 @@ class SumoTraffic:
         Speed limit written into the network [m/s] (drivers' desired speeds cap their speed).
     directory
         Where to write the network files (default: a temporary directory).
+    commands
+        Scripted TraCI commands (:class:`SumoLaneChange`, :class:`SumoSpeed`), in any order.
+    lane_change_duration
+        Time a lane change takes laterally [s] (SUMO's ``--lanechange.duration``; 0: SUMO's
+        default, an instant change).
     """
 
     def __init__(
@@ -115,8 +160,27 @@ class SumoTraffic:
         seed: int = 0,
         speed_limit: float = 50.0,
         directory: Path | None = None,
+        commands: Sequence[SumoCommand] = (),
+        lane_change_duration: float = 0.0,
     ) -> None:
         check_positive("dt", dt)
+        check_nonnegative("lane_change_duration", lane_change_duration)
+        for c in commands:
+            if not isinstance(c, SumoLaneChange | SumoSpeed):
+                raise RoadtrainValidationError(
+                    "commands", type(c).__name__, "must be SumoLaneChange or SumoSpeed"
+                )
+            if not 0 <= c.vehicle < population.size:
+                raise RoadtrainValidationError(
+                    "commands.vehicle",
+                    c.vehicle,
+                    f"must index the population (0..{population.size - 1})",
+                )
+            lanes = LaneTable(road).lane_ids
+            if isinstance(c, SumoLaneChange) and c.lane_id not in lanes:
+                raise RoadtrainValidationError(
+                    "commands.lane_id", c.lane_id, f"is not a driving lane; have {lanes}"
+                )
         import libsumo
 
         self._sumo: Any = libsumo
@@ -135,6 +199,8 @@ class SumoTraffic:
             "--seed", str(int(seed)), "--no-step-log", "true", "--no-warnings", "true",
             "--time-to-teleport", "-1", "--collision.action", "warn",
             "--default.speeddev", "0", "--begin", "0",
+            *(["--lanechange.duration", repr(float(lane_change_duration))]
+              if lane_change_duration > 0.0 else []),
         ])  # fmt: skip
         self._closed = False
         self._subject_in = False
@@ -142,8 +208,12 @@ class SumoTraffic:
         self._tracker: FrenetTracker | None = None
         self._tracked: tuple[str, ...] = ()
         self._time = 0.0
+        self._commands = sorted(commands, key=lambda c: c.time)
+        self._held: list[tuple[float, str, float]] = []  # (time, id, speed) after a slowDown
         libsumo.simulationStep()  # departs the population at t = dt
         self._time = float(libsumo.simulation.getTime())
+        for v in sorted({c.vehicle for c in self._commands}):
+            libsumo.vehicle.setLaneChangeMode(f"v{v}", 0)
 
     def _write_routes(self, path: Path, pop: TrafficPopulation, scale: float) -> None:
         root = ET.Element("routes")
@@ -193,8 +263,34 @@ class SumoTraffic:
         traci = self._sumo
         if subject is not None:
             self.place_subject(subject)
+        self._run_commands()
         traci.simulationStep()
         self._time = float(traci.simulation.getTime())
+
+    def _run_commands(self) -> None:
+        """Issue the commands due by the end of the coming step."""
+        veh = self._sumo.vehicle
+        due = self._time + 0.5 * self._dt
+        while self._held and self._held[0][0] <= due:
+            _, vid, speed = self._held.pop(0)
+            veh.setSpeed(vid, speed)
+        while self._commands and self._commands[0].time <= due:
+            c = self._commands.pop(0)
+            vid = f"v{c.vehicle}"
+            if vid not in veh.getIDList():
+                continue
+            if isinstance(c, SumoLaneChange):
+                veh.changeLane(vid, self.table.index(c.lane_id), 1.0e6)
+            elif c.duration > 0.0:
+                # SUMO caps a slowDown at the vType's deceleration (acceleration): lift the cap
+                rate = abs(float(veh.getSpeed(vid)) - c.speed) / c.duration
+                veh.setDecel(vid, max(float(veh.getDecel(vid)), rate))
+                veh.setAccel(vid, max(float(veh.getAccel(vid)), rate))
+                veh.slowDown(vid, c.speed, c.duration)
+                self._held.append((c.time + c.duration, vid, c.speed))
+                self._held.sort()
+            else:
+                veh.setSpeed(vid, c.speed)
 
     def place_subject(self, subject: SubjectVehicle) -> None:
         """Put the subject vehicle into SUMO at its pose (takes effect at the next step)."""

@@ -13,8 +13,16 @@ id                        situation                                             
 ``fast-approach-v1``      overtaking a slow truck, a fast car appears behind in the     abort
                           target lane
 ``cut-in-v1``             a car cuts in 12 m ahead and brakes at 5 m/s^2 (to a stop)    e-brake
-``dense-v1``              random traffic on three lanes, 60-90 km/h                     no conflict
+``dense-v1``              10 minutes of dense traffic on three lanes (30 road users     no conflict
+                          per km), desired speeds 60-90 km/h
+``overtake-sumo-v1``      ``overtake-v1`` with the traffic driven by SUMO               lane change
+``cut-in-sumo-v1``        ``cut-in-v1`` with the traffic driven by SUMO (TraCI          e-brake
+                          commands: lane change over 1.5 s, then 5 m/s^2 to a stop)
 ========================  ============================================================  ===========
+
+The SUMO scenarios need the ``sumo`` extra (libsumo); their backend is closed after the run.
+In ``dense-v1`` the TSP sees the road users within its sensor range (:class:`SensorRange`,
+300 m behind to 400 m ahead of the subject's front); collisions are judged against all of them.
 """
 
 from __future__ import annotations
@@ -35,19 +43,24 @@ from roadtrain.traffic import (
     EmulatedTraffic,
     FastApproach,
     HardBraking,
+    IDMParameters,
     Side,
     SlowVehicle,
     SpawnedLead,
     TrafficPopulation,
+    VehicleClass,
+    nominal_shape,
     random_population,
 )
+from roadtrain.traffic.objects import TrafficSnapshot
 from roadtrain.traffic.population import DRIVER_RANGES
+from roadtrain.traffic.subject import SubjectVehicle
 from roadtrain.tsp.candidates import Manoeuvre
 from roadtrain.tsp.config import TSPConfig
 from roadtrain.tsp.loop import DriveLoop, DriveResult, LoopOptions
 from roadtrain.tsp.predictor import CycleResult, TrafficSituationPredictor
 
-__all__ = ["Scenario", "SCENARIOS", "scenario", "random_highway", "run"]
+__all__ = ["Scenario", "SCENARIOS", "SensorRange", "scenario", "random_highway", "run"]
 
 
 @dataclass(frozen=True, slots=True, kw_only=True)
@@ -64,7 +77,7 @@ class Scenario:
     id: str
     description: str
     road: Road
-    traffic: Callable[[Road], EmulatedTraffic]
+    traffic: Callable[[Road], Any]
     lane_id: int
     speed: float = field(metadata={"unit": "m/s"})
     station: float = field(metadata={"unit": "m"})
@@ -72,6 +85,7 @@ class Scenario:
     requested: Manoeuvre | None = None
     expect: Manoeuvre | None = None
     forbid: Manoeuvre | None = None
+    backend: str = "emulation"
 
     def samples(self) -> RoadSamples:
         """The road sampled for the driver and the predictor."""
@@ -90,6 +104,101 @@ def _events(*events: object) -> Callable[[Road], EmulatedTraffic]:
 
 
 V80 = 80.0 / 3.6
+#: Distance from the subject's start station (the tractor's CoG) to its front [m], about (the
+#: shipped A-double); the SUMO scenarios place their road users from it.
+_FRONT = 3.0
+
+
+class SensorRange:
+    """A traffic backend seen through a sensor range: :meth:`snapshot` keeps the road users from
+    ``behind`` [m] behind the subject's rearmost to ``ahead`` [m] ahead of its most forward box
+    centre (along the road); everything else (stepping, ground-truth objects) is the inner
+    backend's."""
+
+    def __init__(self, inner: Any, *, behind: float = 300.0, ahead: float = 400.0) -> None:
+        self._inner = inner
+        self.behind = float(behind)
+        self.ahead = float(ahead)
+        self._span: tuple[float, float] | None = None
+
+    def __getattr__(self, name: str) -> Any:
+        return getattr(self._inner, name)
+
+    def step(self, subject: SubjectVehicle | None = None) -> None:
+        """Step the inner backend; remember where the subject is."""
+        if subject is not None:
+            xs = np.array([b.x for b in subject.boxes])
+            ys = np.array([b.y for b in subject.boxes])
+            st, _ = self._inner.road.to_frenet(xs, ys)
+            self._span = (float(np.min(st)) - self.behind, float(np.max(st)) + self.ahead)
+        self._inner.step(subject)
+
+    def snapshot(self) -> TrafficSnapshot:
+        """The road users within range."""
+        snap: TrafficSnapshot = self._inner.snapshot()
+        if self._span is None:
+            return snap
+        lo, hi = self._span
+        keep = (snap.s >= lo) & (snap.s - snap.lengths <= hi)
+        if np.all(keep):
+            return snap
+        idx = np.flatnonzero(keep)
+        return dataclasses.replace(
+            snap,
+            ids=snap.ids[idx],
+            classes=tuple(snap.classes[i] for i in idx),
+            shapes=tuple(snap.shapes[i] for i in idx),
+            s=snap.s[idx],
+            d=snap.d[idx],
+            lane=snap.lane[idx],
+            target_lane=snap.target_lane[idx],
+            speed=snap.speed[idx],
+            acceleration=snap.acceleration[idx],
+            lateral_speed=snap.lateral_speed[idx],
+            parameters=snap.parameters[idx],
+        )
+
+
+def _sumo(
+    vehicles: list[tuple[VehicleClass, float, int, float, float]],
+    commands: tuple[Any, ...] = (),
+) -> Callable[[Road], Any]:
+    """A SUMO traffic of ``(class, gap ahead of the subject's front to the user's rear [m],
+    lane id, speed [m/s], desired speed [m/s])`` road users and TraCI commands."""
+
+    def build(road: Road) -> Any:
+        from roadtrain.traffic.sumo import SumoTraffic
+
+        rows, idms = [], []
+        for cls, gap, lane, speed, desired in vehicles:
+            shape = nominal_shape(cls)
+            rows.append((cls, shape, 60.0 + _FRONT + gap + shape.length, lane, speed))
+            idms.append(IDMParameters(desired_speed=desired))
+        pop = TrafficPopulation.from_vehicles(rows, idm=idms)
+        return SumoTraffic(road, pop, dt=0.1, commands=commands, lane_change_duration=1.5)
+
+    return build
+
+
+def _sumo_cut_in() -> tuple[Any, ...]:
+    from roadtrain.traffic.sumo import SumoLaneChange, SumoSpeed
+
+    return (
+        SumoSpeed(time=0.0, vehicle=0, speed=V80),
+        SumoLaneChange(time=1.0, vehicle=0, lane_id=-2),
+        SumoSpeed(time=3.0, vehicle=0, speed=0.0, duration=V80 / 5.0),
+    )
+
+
+def _dense(road: Road) -> SensorRange:
+    lo, hi = 60.0 / 3.6, 90.0 / 3.6
+    ranges = {k: dataclasses.replace(r, desired_speed=(lo, hi)) for k, r in DRIVER_RANGES.items()}
+    n = int(round(30.0 * road.length / 1000.0))
+    pop = random_population(road, n, 2026, ranges=ranges, s_range=(0.0, road.length - 200.0))
+    keep = ~(np.abs(pop.s - 70.0) < 45.0)  # room for the subject (tractor's CoG at 60 m)
+    keep &= ~((pop.lane == -3) & (np.abs(pop.s - 70.0) < 90.0))
+    return SensorRange(EmulatedTraffic(road, _subset(pop, keep), dt=0.1))
+
 
 SCENARIOS: dict[str, Scenario] = {
     s.id: s
@@ -146,6 +255,43 @@ SCENARIOS: dict[str, Scenario] = {
             station=60.0,
             duration=10.0,
             expect=Manoeuvre.EMERGENCY_BRAKE,
+        ),
+        Scenario(
+            id="dense-v1",
+            description="10 minutes of dense traffic (30 road users per km) at 60-90 km/h",
+            road=straight_road(3, length=18000.0),
+            traffic=lambda road: _dense(road),
+            lane_id=-3,
+            speed=70.0 / 3.6,
+            station=60.0,
+            duration=600.0,
+        ),
+        Scenario(
+            id="overtake-sumo-v1",
+            description="overtake-v1 with SUMO driving the truck at 58 km/h",
+            road=straight_road(2, length=5000.0),
+            traffic=_sumo([(VehicleClass.TRUCK, 120.0, -2, 16.0, 16.0)]),
+            lane_id=-2,
+            speed=V80,
+            station=60.0,
+            duration=40.0,
+            requested=Manoeuvre.LANE_CHANGE_LEFT,
+            expect=Manoeuvre.LANE_CHANGE_LEFT,
+            backend="sumo",
+        ),
+        Scenario(
+            id="cut-in-sumo-v1",
+            description="cut-in-v1 with SUMO: a car cuts in 14 m ahead and brakes at 5 m/s^2",
+            road=straight_road(2, length=4000.0),
+            traffic=lambda road: _sumo([(VehicleClass.CAR, 14.0, -1, V80, 33.3)], _sumo_cut_in())(
+                road
+            ),
+            lane_id=-2,
+            speed=V80,
+            station=60.0,
+            duration=10.0,
+            expect=Manoeuvre.EMERGENCY_BRAKE,
+            backend="sumo",
         ),
     )
 }
@@ -265,14 +411,19 @@ def run(
     else:
         raise RoadtrainValidationError("plant", plant, "must be 'one_track' or 'two_track'")
     predictor = TrafficSituationPredictor(model, scn.samples(), config=config)
-    loop = DriveLoop(
-        predictor,
-        scn.traffic(scn.road) if traffic is None else traffic,
-        plant=plant_model,
-        lane_id=scn.lane_id,
-        speed=scn.speed,
-        station=scn.station,
-        options=options,
-        requested=scn.requested,
-    )
-    return loop.run(scn.duration if duration is None else duration, progress=progress)
+    backend = scn.traffic(scn.road) if traffic is None else traffic
+    try:
+        loop = DriveLoop(
+            predictor,
+            backend,
+            plant=plant_model,
+            lane_id=scn.lane_id,
+            speed=scn.speed,
+            station=scn.station,
+            options=options,
+            requested=scn.requested,
+        )
+        return loop.run(scn.duration if duration is None else duration, progress=progress)
+    finally:
+        if traffic is None and hasattr(backend, "close"):
+            backend.close()  # a SUMO backend: one simulation per process
