@@ -153,22 +153,38 @@ class CampaignResult:
 def drive_seed(
     scn: Scenario,
     *,
-    config: TSPConfig,
-    duration: float,
+    config: TSPConfig | None = None,
+    duration: float | None = None,
     seed: int = -1,
     traffic: Any = None,
+    combination: str = "a_double_6x4",
+    plant: str = "one_track",
+    progress: Callable[[float, CycleResult], None] | None = None,
 ) -> tuple[SeedOutcome, Any]:
-    """Drive ``scn`` and judge it: the outcome (conflicts, margins, accepted gaps, the
-    tractor-only checker's misses) and the :class:`~roadtrain.tsp.loop.DriveResult`.
+    """Drive ``scn`` (:func:`~roadtrain.tsp.scenarios.run`) and judge it: the outcome
+    (conflicts, margins, accepted gaps, the tractor-only checker's misses) and the
+    :class:`~roadtrain.tsp.loop.DriveResult`.
 
-    ``traffic`` overrides the scenario's traffic backend (e.g. a SUMO one)."""
-    recorder = RecordingTraffic(scn.traffic(scn.road) if traffic is None else traffic)
+    ``traffic`` overrides the scenario's traffic backend (it is not closed here);
+    ``progress(time, cycle)`` is called after every cycle as well (e.g. a
+    :class:`~roadtrain.tsp.ltr.LoadTransferCheck`)."""
+    config = config or TSPConfig()
+    own = traffic is None
+    inner = scn.traffic(scn.road) if own else traffic
+    recorder = RecordingTraffic(inner)
     judged = []
 
-    def judge(_time: float, cycle: CycleResult) -> None:
+    def judge(time: float, cycle: CycleResult) -> None:
         judged.append(judge_tractor_only(cycle, config.gap_margin))
+        if progress is not None:
+            progress(time, cycle)
 
-    result = run(scn, config=config, duration=duration, progress=judge, traffic=recorder)
+    try:
+        result = run(scn, config=config, duration=duration, progress=judge, traffic=recorder,
+                     combination=combination, plant=plant)  # fmt: skip
+    finally:
+        if own and hasattr(inner, "close"):
+            inner.close()
     lane_ids = scn.samples().lane_ids
     gaps = accepted_gaps(
         scn.road, result.chosen, [lane_ids[int(k)] for k in result.lane], recorder.records

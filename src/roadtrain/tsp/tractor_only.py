@@ -19,7 +19,7 @@ Also counted: every candidate prediction the tractor-only check passes with a tr
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -47,8 +47,8 @@ class TractorOnlyJudgement:
     manoeuvre: Manoeuvre
     missed: bool
     candidates_missed: int
-    worst_gap: float
-    every_unit_gap: float
+    worst_gap: float = field(metadata={"unit": "m"})
+    every_unit_gap: float = field(metadata={"unit": "m"})
 
     @property
     def count(self) -> int:

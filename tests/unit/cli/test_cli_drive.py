@@ -72,3 +72,30 @@ def test_demo_checks_its_output_folder_first(tmp_path) -> None:  # type: ignore[
     result = runner.invoke(app, ["demo", "--quick", "--out", str(target)])
     assert result.exit_code == 2 and "must be a directory" in result.output
     assert target.read_text(encoding="utf-8") == "keep me"  # nothing a user saved is lost
+
+
+def test_drive_ltr_replay_reports_the_peak_per_group_and_the_gaps(tmp_path) -> None:  # type: ignore[no-untyped-def]
+    result = runner.invoke(
+        app,
+        ["drive", "overtake-v1", "--duration", "0.3", "--ltr-replay", "--ltr-every", "2",
+         "--out", str(tmp_path)],
+    )  # fmt: skip
+    assert result.exit_code == 0, result.output
+    summary = json.loads((tmp_path / "overtake-v1_summary.json").read_text(encoding="utf-8"))
+    assert summary["ltr_replays"] == 2  # cycles 1 and 3 of 3
+    assert len(summary["ltr_peak_per_group"]) == 2  # the A-double's two roll-coupled groups
+    assert summary["ltr_cycles_over_limit"] == 0 and summary["ltr_limit"] == 0.6
+    # the overtake starts at once: one lane change, its gaps reported beside the study's
+    assert summary["manoeuvres"][0] == "lane-change-left"
+    assert len(summary["lead_gaps_s"]) == 1 and len(summary["lag_gaps_s"]) == 1
+    assert "0.85" in summary["simulator_study_gaps_s"]
+    assert summary["tractor_only_missed_cycles"] == 0
+
+
+@pytest.mark.parametrize(
+    ("args", "message"), [(["--ltr-limit", "1.5"], "<= 1"), (["--ltr-every", "0"], ">= 1")]
+)
+def test_drive_ltr_options_are_checked(tmp_path, args, message) -> None:  # type: ignore[no-untyped-def]
+    result = runner.invoke(app, ["drive", "overtake-v1", *args, "--out", str(tmp_path)])
+    assert result.exit_code == 2, result.output
+    assert message in result.output and "Traceback" not in result.output

@@ -8,8 +8,13 @@ import numpy as np
 import pytest
 
 from roadtrain.driver import straight_road
-from roadtrain.traffic import EmulatedTraffic, SubjectVehicle, TrafficPopulation, VehicleClass
-from roadtrain.traffic import nominal_shape
+from roadtrain.traffic import (
+    EmulatedTraffic,
+    SubjectVehicle,
+    TrafficPopulation,
+    VehicleClass,
+    nominal_shape,
+)
 from roadtrain.tsp.scenarios import SCENARIOS, SensorRange, run
 
 
