@@ -33,6 +33,7 @@ nav:
   - How-to:
       - Run a campaign on a Dask cluster: howto/dask.md
       - Export a drive to CommonRoad: howto/commonroad.md
+      - Run the TSP safety campaign: howto/tsp-safety-campaign.md
   - Theory:
       - Equations and sign conventions: theory.md
       - PBS standards and clauses: pbs.md

@@ -39,3 +39,40 @@ def test_campaign_of_200_seeds_has_zero_collisions_and_zero_road_departures(tmp_
     missed, checked = campaign.tractor_only_missed()
     assert checked >= 200 * 20 * 5
     assert 0 <= missed <= checked
+
+
+def _outcome(seed, *, conflicts, missed, lead, lag, speeds, collided=False):
+    from roadtrain.tsp.campaign import SeedOutcome
+
+    return SeedOutcome(
+        seed=seed, scenario=f"random-highway-v1-seed{seed}", collided=collided, left_road=False,
+        min_gap=1.0 + seed, min_road_margin=0.4, fallback_cycles=0, candidates_checked=60,
+        tractor_only_missed=missed, manoeuvres=("follow",), cycles=10,
+        tractor_only_conflicts=conflicts, tractor_only_worst_gap=-0.5 * conflicts,
+        every_unit_worst_gap=1.0, lead_gaps=lead, lag_gaps=lag, lane_change_speeds=speeds,
+    )  # fmt: skip
+
+
+def test_checker_and_gap_tables_add_up_the_seeds():
+    from roadtrain.tsp.campaign import CampaignResult, outcome_from_row, outcome_row, report
+
+    inf = float("inf")
+    campaign = CampaignResult((
+        _outcome(0, conflicts=1, missed=3, lead=(1.0, 2.0), lag=(0.5, inf), speeds=(20.0, 22.0)),
+        _outcome(1, conflicts=0, missed=0, lead=(), lag=(), speeds=()),
+        _outcome(2, conflicts=2, missed=4, lead=(3.0,), lag=(1.5,), speeds=(18.0,),
+                 collided=True),
+    ))  # fmt: skip
+    every, tractor = campaign.checker_table()
+    assert every["missed_cycles"] == 0 and every["cycles"] == 30 and every["candidates"] == 180
+    assert tractor["missed_cycles"] == 3 and tractor["missed_candidates"] == 7
+    assert tractor["seeds_missed"] == 2 and tractor["least_gap_driven_m"] == -1.0
+    lead, lag = campaign.gap_table()
+    assert lead["lane_changes"] == 3 and lead["median_s"] == 2.0 and lead["study_s"] == 0.85
+    assert lag["with_user"] == 2 and lag["mean_s"] == 1.0 and lag["study_s"] == 0.83
+    assert lead["mean_speed_mps"] == 20.0
+    text = report(campaign)
+    assert "3 seeds, 1 failing" in text and "failing seeds: 2" in text
+    # a row of the campaign layer reads back exactly (inf included)
+    for o in campaign.outcomes:
+        assert outcome_from_row(outcome_row(o)) == o

@@ -33,10 +33,13 @@ def test_overtake_on_sumo_changes_lane_and_passes_the_truck():
     chosen = result.manoeuvres()
     assert chosen[0] == Manoeuvre.LANE_CHANGE_LEFT.value
     assert result.lane.max() == 1  # reached the left lane
-    # SUMO drove the truck at its desired 16 m/s (IDM, nobody ahead), and the A-double ended
-    # ahead of it: the overtake is done
+    # SUMO drove the truck at its desired 16 m/s (IDM, nobody ahead) while it was overtaken
+    # (its IDM brakes for the A-double merging back in front of it: measured down to 13.9 m/s),
+    # and the A-double ended ahead of it: the overtake is done
+    times = np.array([snap.time for snap, _ in traffic.records])
+    speeds = np.array([snap.speed[0] for snap, _ in traffic.records])
+    assert np.all(np.abs(speeds[(times > 5.0) & (times < 10.0)] - 16.0) < 0.05)
     snap, subject = traffic.records[-1]
-    assert snap.speed[0] == pytest.approx(16.0, abs=0.05)
     s_rear = min(scn.road.to_frenet(np.array([b.x]), np.array([b.y]))[0][0]
                  for b in subject.boxes)  # fmt: skip
     assert s_rear > snap.s[0]
