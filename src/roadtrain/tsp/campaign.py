@@ -339,8 +339,9 @@ def report(campaign: CampaignResult) -> str:
 def main(argv: list[str] | None = None) -> None:
     """``python -m roadtrain.tsp.campaign --seeds 10000 --duration 10 --failures failed.json``:
     the full campaign in one process; ``--table DIR`` prints the figures of a campaign run by
-    the campaign layer instead (``roadtrain campaign campaigns/tsp-safety-10000.yaml --out
-    DIR``); ``--replay failed.json`` runs saved failing seeds again."""
+    the campaign layer instead (``roadtrain campaign examples/campaigns/tsp-safety-10000.yaml
+    --out DIR``); ``--replay failed.json`` runs saved failing seeds again; ``--scenarios
+    overtake-v1,dense-v1`` judges named scenarios (their full durations)."""
     import argparse
 
     ap = argparse.ArgumentParser(prog="python -m roadtrain.tsp.campaign")
@@ -350,8 +351,20 @@ def main(argv: list[str] | None = None) -> None:
     ap.add_argument("--failures", type=Path, default=Path("tsp_failed_seeds.json"))
     ap.add_argument("--table", type=Path, default=None, help="campaign-layer output folder")
     ap.add_argument("--replay", type=Path, default=None, help="failing seeds file to replay")
+    ap.add_argument(
+        "--scenarios", default=None, help="comma-separated scenario ids to judge instead of seeds"
+    )
     args = ap.parse_args(argv)
-    if args.table is not None:
+    if args.scenarios is not None:
+        from roadtrain.tsp.scenarios import scenario
+
+        campaign = CampaignResult(
+            tuple(drive_seed(scenario(name.strip()))[0] for name in args.scenarios.split(","))
+        )
+        for o in campaign.outcomes:
+            print(f"{o.scenario}: lead gaps {o.lead_gaps} s, lag gaps {o.lag_gaps} s, "
+                  f"tractor-only missed cycles {o.tractor_only_conflicts}")  # fmt: skip
+    elif args.table is not None:
         campaign = read_campaign(args.table)
         records = [
             {"seed": o.seed, "scenario": o.scenario, "duration": args.duration,
