@@ -21,8 +21,10 @@ id                        situation                                             
 ========================  ============================================================  ===========
 
 The SUMO scenarios need the ``sumo`` extra (libsumo); their backend is closed after the run.
-In ``dense-v1`` the TSP sees the road users within its sensor range (:class:`SensorRange`,
-300 m behind to 400 m ahead of the subject's front); collisions are judged against all of them.
+In ``dense-v1`` (a 26 km road, the A-double starting 6 km in, road users ahead of and behind
+it, so that the stream stays around it for the 10 minutes) the TSP sees the road users within
+its sensor range (:class:`SensorRange`, 300 m behind to 400 m ahead of the subject's box
+centres); collisions are judged against all of them.
 """
 
 from __future__ import annotations
@@ -195,9 +197,14 @@ def _dense(road: Road) -> SensorRange:
     ranges = {k: dataclasses.replace(r, desired_speed=(lo, hi)) for k, r in DRIVER_RANGES.items()}
     n = int(round(30.0 * road.length / 1000.0))
     pop = random_population(road, n, 2026, ranges=ranges, s_range=(0.0, road.length - 200.0))
-    keep = ~(np.abs(pop.s - 70.0) < 45.0)  # room for the subject (tractor's CoG at 60 m)
-    keep &= ~((pop.lane == -3) & (np.abs(pop.s - 70.0) < 90.0))
+    # room for the subject (tractor's CoG at _DENSE_START): traffic ahead and behind it, so that
+    # the stream stays around it for the whole drive
+    keep = ~(np.abs(pop.s - _DENSE_START - 10.0) < 45.0)
+    keep &= ~((pop.lane == -3) & (np.abs(pop.s - _DENSE_START - 10.0) < 90.0))
     return SensorRange(EmulatedTraffic(road, _subset(pop, keep), dt=0.1))
+
+
+_DENSE_START = 6000.0
 
 
 SCENARIOS: dict[str, Scenario] = {
@@ -259,11 +266,11 @@ SCENARIOS: dict[str, Scenario] = {
         Scenario(
             id="dense-v1",
             description="10 minutes of dense traffic (30 road users per km) at 60-90 km/h",
-            road=straight_road(3, length=18000.0),
+            road=straight_road(3, length=26000.0),
             traffic=lambda road: _dense(road),
             lane_id=-3,
             speed=70.0 / 3.6,
-            station=60.0,
+            station=_DENSE_START,
             duration=600.0,
         ),
         Scenario(
