@@ -282,6 +282,11 @@ def outcome_from_row(row: Mapping[Any, Any]) -> SeedOutcome:
             value = tuple(parts) if name == "manoeuvres" else tuple(float(p) for p in parts)
         elif isinstance(value, np.generic):
             value = value.item()
+        kind = SeedOutcome.__dataclass_fields__[name].type
+        if kind in ("int", int):  # a table with error rows holds the integers as floats
+            value = int(value)
+        elif kind in ("bool", bool):
+            value = bool(value)
         values[name] = value
     return SeedOutcome(**values)
 
@@ -295,6 +300,10 @@ def read_campaign(directory: Path) -> CampaignResult:
     if not files:
         raise RoadtrainValidationError("directory", str(directory), "holds no runs/*.parquet")
     rows = pd.concat([pd.read_parquet(f) for f in files], ignore_index=True)
+    errors = rows[rows["status"] != "ok"]
+    for _, row in errors.iterrows():
+        print(f"run {int(row['index'])} (seed {int(row['index'])} of the spec's seed list) "
+              f"ended in an error: {row['error']}")  # fmt: skip
     rows = rows[rows["status"] == "ok"].sort_values("seed")
     return CampaignResult(tuple(outcome_from_row(r) for r in rows.to_dict("records")))
 
