@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import json
 
+import numpy as np
 import pytest
 
 from roadtrain.tsp.campaign import replay, safety_campaign
@@ -76,3 +77,8 @@ def test_checker_and_gap_tables_add_up_the_seeds():
     # a row of the campaign layer reads back exactly (inf included)
     for o in campaign.outcomes:
         assert outcome_from_row(outcome_row(o)) == o
+        # a campaign table with error rows holds its integer columns as floats
+        row = outcome_row(o)
+        row.update(seed=float(o.seed), cycles=float(o.cycles), collided=np.bool_(o.collided))
+        again = outcome_from_row(row)
+        assert again == o and isinstance(again.seed, int) and isinstance(again.collided, bool)
