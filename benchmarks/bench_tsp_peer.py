@@ -77,9 +77,15 @@ def _scenario(n_cars: int, seed: int, horizon_steps: int):  # type: ignore[no-un
             obstacle_id=scenario.generate_object_id(),
             obstacle_type=ObstacleType.CAR,
             obstacle_shape=shape,
-            initial_state=InitialState(position=np.array([x0, y]), orientation=0.0, velocity=v,
-                                       acceleration=0.0, yaw_rate=0.0, slip_angle=0.0,
-                                       time_step=0),  # fmt: skip
+            initial_state=InitialState(
+                position=np.array([x0, y]),
+                orientation=0.0,
+                velocity=v,
+                acceleration=0.0,
+                yaw_rate=0.0,
+                slip_angle=0.0,
+                time_step=0,
+            ),  # fmt: skip
             prediction=TrajectoryPrediction(Trajectory(1, states), shape),
         )
         scenario.add_objects(obstacle)
@@ -163,6 +169,7 @@ def main() -> None:
                     f"reactive planner plan(), {key}, 20 cars: median {value:.1f} ms "
                     f"({medians['samples ' + key]} trajectories sampled)"
                 )
+
 
 if __name__ == "__main__":
     main()
