@@ -2,13 +2,38 @@
 
 from __future__ import annotations
 
+import concurrent.futures
+import contextlib
 import json
+import multiprocessing
+import os
+from collections.abc import Iterator
 from pathlib import Path
+from typing import Any
 
 import typer
 from rich.console import Console
 
 console = Console()
+
+#: The stage that runs in a second process while the others run in this one (on a machine with
+#: two or more cores): the PBS assessment shares nothing with the drive, and a first run on a
+#: fresh install spends most of its time compiling each stage's kernels.
+CONCURRENT_STAGE = "pbs"
+
+
+@contextlib.contextmanager
+def _concurrent_stages(settings: Any) -> Iterator[dict[str, Any]]:
+    """Start :data:`CONCURRENT_STAGE` in a worker process (two or more cores), yielding
+    ``{name: future}``; on one core nothing is started and every stage runs in turn."""
+    from roadtrain.campaign.demo import run_stage
+
+    if (os.cpu_count() or 1) < 2:
+        yield {}
+        return
+    context = multiprocessing.get_context("spawn")
+    with concurrent.futures.ProcessPoolExecutor(1, mp_context=context) as pool:
+        yield {CONCURRENT_STAGE: pool.submit(run_stage, CONCURRENT_STAGE, settings)}
 
 
 def demo_command(
@@ -39,11 +64,16 @@ def demo_command(
             SpinnerColumn(), TextColumn("{task.description}"), TimeElapsedColumn(), console=console
         ) as bar:
             overall = bar.add_task("demo", total=len(STAGES))
-            for name in STAGES:
-                task = bar.add_task(f"stage {name}", total=1)
-                results.append(run_stage(name, settings))
-                bar.update(task, completed=1)
-                bar.advance(overall)
+            done = {}
+            with _concurrent_stages(settings) as pending:
+                # this process's stages first, then the one running beside them
+                for name in sorted(STAGES, key=lambda stage: stage in pending):
+                    task = bar.add_task(f"stage {name}", total=1)
+                    future = pending.get(name)
+                    done[name] = future.result() if future else run_stage(name, settings)
+                    bar.update(task, completed=1)
+                    bar.advance(overall)
+            results = [done[name] for name in STAGES]
     except RoadtrainError as exc:
         console.print(f"[bold red]error:[/] {exc}")
         raise typer.Exit(code=2) from None

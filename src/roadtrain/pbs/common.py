@@ -147,6 +147,14 @@ class StandardResult:
     trace: Mapping[str, Any] = field(default_factory=dict)
     elapsed: float = quantity("s", default=0.0)
 
+    def __reduce__(self) -> tuple[Any, tuple[dict[str, Any]]]:
+        """Pickle with the read-only mappings as plain dicts (a result crosses processes:
+        campaigns, the demo's concurrent PBS stage); unpickling makes them read-only again."""
+        state = {name: getattr(self, name) for name in self.__dataclass_fields__}
+        for name in ("settings", "extra", "trace"):
+            state[name] = dict(state[name])
+        return (_standard_result, (state,))
+
     @property
     def passed(self) -> bool | None:
         """True/False when judged against a limit, else ``None``."""
@@ -394,3 +402,10 @@ class StandardInfo:
             limit=self.limit(scheme),
             **kwargs,
         )
+
+
+def _standard_result(state: dict[str, Any]) -> StandardResult:
+    """Rebuild a pickled :class:`StandardResult` (read-only mappings restored)."""
+    for name in ("settings", "extra", "trace"):
+        state[name] = MappingProxyType(dict(state[name]))
+    return StandardResult(**state)
