@@ -62,7 +62,11 @@ from roadtrain.models.one_track_equations import (
     one_track_dynamics,
     unit_poses,
 )
-from roadtrain.tyre.laws import P_COMBINED_SLIP
+from roadtrain.models.symbolic import (
+    parameter_mask,
+    parameter_vector,
+    symbolic_arrays,
+)
 
 __all__ = [
     "CompiledRhs",
@@ -105,56 +109,10 @@ def find_compiler() -> str | None:
     return None
 
 
-#: Columns of ``tyre_params`` that select code paths (the combined-slip rule): part of the
-#: structure, folded into the C. Every other real entry is a run-time parameter.
-STRUCTURAL_TYRE_COLUMNS = (P_COMBINED_SLIP,)
-
-
-def _structural_mask(index: int, array: np.ndarray) -> np.ndarray | None:
-    """``True`` where entry of packed array ``index`` is a run-time parameter; ``None``: none."""
-    if array.dtype.kind != "f":
-        return None  # integer arrays (axle counts, law codes, steer indices) are structure
-    mask = np.ones(array.shape, dtype=bool)
-    if index == _TYRE_ARRAY:
-        mask[:, list(STRUCTURAL_TYRE_COLUMNS)] = False
-    return mask
-
-
-#: Position of ``tyre_params`` in the packed arrays.
-_TYRE_ARRAY = 4
-
-
-def parameter_vector(arrays: tuple[np.ndarray, ...]) -> np.ndarray:
-    """The run-time parameters of packed ``arrays``: every non-structural real entry, in order."""
-    parts = []
-    for index, array in enumerate(arrays):
-        mask = _structural_mask(index, array)
-        if mask is not None:
-            parts.append(np.asarray(array, dtype=float)[mask])
-    return np.ascontiguousarray(np.concatenate(parts), dtype=float)
-
-
-def _symbolic_arrays(arrays: tuple[np.ndarray, ...]) -> tuple[list[Any], Any]:
-    """The packed arrays with every run-time parameter a CasADi symbol, and their vector."""
-    import casadi as ca
-
-    symbols: list[Any] = []
-    result: list[Any] = []
-    for index, array in enumerate(arrays):
-        mask = _structural_mask(index, array)
-        if mask is None:
-            result.append(array)
-            continue
-        out = np.empty(array.shape, dtype=object)
-        flat_out, flat_in, flat_mask = out.reshape(-1), array.reshape(-1), mask.reshape(-1)
-        for k in range(array.size):
-            if flat_mask[k]:
-                flat_out[k] = ca.SX.sym(f"p{len(symbols)}")
-                symbols.append(flat_out[k])
-            else:
-                flat_out[k] = float(flat_in[k])
-        result.append(out)
-    return result, ca.vertcat(*symbols)
+# The structure / run-time-parameter split of the packed arrays is the models' own
+# (:mod:`roadtrain.models.symbolic`, shared with the linearisation).
+_structural_mask = parameter_mask
+_symbolic_arrays = symbolic_arrays
 
 
 def _casadi_functions(
