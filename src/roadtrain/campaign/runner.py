@@ -126,6 +126,11 @@ def _run_task(kind: str, task: list[Task]) -> list[dict[str, Any]]:
     return execute_batch(kind, task)
 
 
+#: Most local worker processes a campaign starts (a process pool beyond this exhausts the
+#: machine's process table before it runs anything).
+MAX_WORKERS = 256
+
+
 def _iter_local(kind: str, tasks: list[list[Task]], workers: int) -> Iterator[dict[str, Any]]:
     with ProcessPoolExecutor(max_workers=workers, mp_context=get_context("spawn")) as pool:
         futures = [pool.submit(_run_task, kind, t) for t in tasks]
@@ -196,8 +201,8 @@ def run_campaign(
         executor = Executor.DASK
     if executor is Executor.DASK and not scheduler:
         raise RoadtrainValidationError("scheduler", scheduler, "the Dask executor needs an address")
-    if workers is not None and workers < 1:
-        raise RoadtrainValidationError("workers", workers, "must be >= 1")
+    if workers is not None and not 1 <= workers <= MAX_WORKERS:
+        raise RoadtrainValidationError("workers", workers, f"must be in [1, {MAX_WORKERS}]")
     if batch_size is not None and batch_size < 1:
         raise RoadtrainValidationError("batch_size", batch_size, "must be >= 1")
     start = time.perf_counter()

@@ -54,6 +54,7 @@ def pbs_command(
 ) -> None:
     """Assess a combination against every PBS characteristic; print a table, write a report."""
     from roadtrain import pbs
+    from roadtrain.campaign.runner import MAX_WORKERS
     from roadtrain.errors import RoadtrainError, RoadtrainValidationError
     from roadtrain.parameter_sets import load_combination
     from roadtrain.viz.pbs_report import write_report
@@ -65,8 +66,8 @@ def pbs_command(
         vehicle = load_combination(combination)
     except RoadtrainError as exc:
         fail(exc)
-    if workers is not None and workers < 1:
-        fail(RoadtrainValidationError("--workers", workers, "must be >= 1"))
+    if workers is not None and not 1 <= workers <= MAX_WORKERS:
+        fail(RoadtrainValidationError("--workers", workers, f"must be in [1, {MAX_WORKERS}]"))
     with Progress(console=console, transient=True) as progress:
         task = progress.add_task("assessing", total=len(pbs.STANDARDS))
 

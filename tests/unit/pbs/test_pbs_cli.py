@@ -42,7 +42,8 @@ def test_pbs_command_rejects_speeds_before_assessing(tmp_path: Path) -> None:
     assert result.exit_code == 2  # walking pace is never a high-speed test
 
 
-def test_pbs_sensitivity_rejects_bad_workers(tmp_path: Path) -> None:
+@pytest.mark.parametrize("workers", ["0", "-1", "99999999999"])
+def test_pbs_sensitivity_rejects_bad_workers(tmp_path: Path, workers: str) -> None:
     result = CliRunner().invoke(
         app,
         [
@@ -50,12 +51,17 @@ def test_pbs_sensitivity_rejects_bad_workers(tmp_path: Path) -> None:
             "tractor_semitrailer_6x2",
             "--sensitivity",
             "--workers",
-            "0",
+            workers,
             "--out",
             str(tmp_path),
         ],
     )
     assert result.exit_code == 2 and "--workers" in result.output
+    assert (
+        "must be in [1, 256]" in result.output
+        and result.exception is None
+        or isinstance(result.exception, SystemExit)
+    )
 
 
 @pytest.mark.slow
