@@ -57,11 +57,7 @@ def test_pbs_sensitivity_rejects_bad_workers(tmp_path: Path, workers: str) -> No
         ],
     )
     assert result.exit_code == 2 and "--workers" in result.output
-    assert (
-        "must be in [1, 256]" in result.output
-        and result.exception is None
-        or isinstance(result.exception, SystemExit)
-    )
+    assert "must be in [1, 256]" in result.output  # a clear error, not an OverflowError
 
 
 @pytest.mark.slow
