@@ -40,7 +40,7 @@ from roadtrain.road import (
 )
 from roadtrain.sim import BatchResult, Simulation, SimulationResult
 from roadtrain.sim.controllers import Ports
-from roadtrain.sim.kernel import kernel_for
+from roadtrain.sim.kernel import Integrator, kernel_for
 
 __all__ = [
     "LeadObject",
@@ -635,6 +635,7 @@ def run_rows(
     record: bool = True,
     t0: float = 0.0,
     parallel: bool = True,
+    integrator: Integrator = Integrator.RK4,
 ) -> dict[str, np.ndarray]:
     """The kernel call under :func:`run_batch` for packed rows (no per-member objects).
 
@@ -643,6 +644,7 @@ def run_rows(
     place** to the end of the run (pass a copy to keep them). Returns the kernel's raw arrays
     (``xs``, ``us``, ``units``, ``axles``, ``poses``, ``status``, ``done``); sample ``k`` is at
     ``t0 + k dt``. ``parallel``: members on numba's threads (else one compiled loop).
+    ``integrator``: the kernel's scheme (:class:`~roadtrain.sim.kernel.Integrator`).
     """
     check_positive("duration", duration)
     check_positive("dt", dt)
@@ -660,7 +662,9 @@ def run_rows(
             "x0s", x0s.shape, f"needs one row of {system.n_states} states per parameter row"
         )
     forms = system.compiled()
-    kern = kernel_for(forms.equations, K.driver_output, K.driver_update, K.driver_hold)
+    kern = kernel_for(
+        forms.equations, K.driver_output, K.driver_update, K.driver_hold, Integrator(integrator)
+    )
     result: dict[str, np.ndarray] = kern.integrate_batch(
         x0s,
         float(dt),

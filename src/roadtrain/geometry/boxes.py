@@ -208,6 +208,61 @@ def _gap_cs(
     return math.sqrt(best)
 
 
+@numba.njit(cache=True, inline="always")
+def _gap_cs_above(
+    ax: float,
+    ay: float,
+    ca: float,
+    sa: float,
+    hla: float,
+    hwa: float,
+    bx: float,
+    by: float,
+    cb: float,
+    sb: float,
+    hlb: float,
+    hwb: float,
+    best: float,
+) -> float:
+    """:func:`_gap_cs`, or a lower bound of it above ``best`` [m]: when the boxes are apart on
+    one of the four edge normals by more than ``best`` (the separation of the projections
+    bounds the distance from below), the corner distances are not computed. The result is the
+    exact gap whenever that is <= ``best``."""
+    dx = bx - ax
+    dy = by - ay
+    c = ca * cb + sa * sb
+    s = ca * sb - sa * cb
+    ac = abs(c)
+    as_ = abs(s)
+    ua = dx * ca + dy * sa
+    va = -dx * sa + dy * ca
+    ub = dx * cb + dy * sb
+    vb = -dx * sb + dy * cb
+    o1 = hla + hlb * ac + hwb * as_ - abs(ua)
+    o2 = hwa + hlb * as_ + hwb * ac - abs(va)
+    o3 = hlb + hla * ac + hwa * as_ - abs(ub)
+    o4 = hwb + hla * as_ + hwa * ac - abs(vb)
+    m = min(min(o1, o2), min(o3, o4))
+    if m >= 0.0:
+        return -m
+    if -m > best:
+        return -m
+    best2 = np.inf
+    for i in range(4):
+        el = hlb if i == 0 or i == 3 else -hlb
+        ew = hwb if i < 2 else -hwb
+        dist = _point_box_distance2(ua + el * c - ew * s, va + el * s + ew * c, hla, hwa)
+        if dist < best2:
+            best2 = dist
+    for i in range(4):
+        el = hla if i == 0 or i == 3 else -hla
+        ew = hwa if i < 2 else -hwa
+        dist = _point_box_distance2(-ub + el * c + ew * s, -vb - el * s + ew * c, hlb, hwb)
+        if dist < best2:
+            best2 = dist
+    return math.sqrt(best2)
+
+
 @numba.njit(cache=True)
 def box_gap_kernel(a: FloatArray, b: FloatArray) -> float:
     """Signed gap [m] between box rows ``a`` and ``b`` (compiled; no validation)."""
@@ -285,8 +340,9 @@ def min_gaps_kernel(
                     oc[j] = math.cos(users[t, j, 2])
                     os_[j] = math.sin(users[t, j, 2])
                     ready[j] = True
-                g = _gap_cs(ax, ay, ca, sa, hla, hwa, users[t, j, 0], users[t, j, 1], oc[j],
-                            os_[j], 0.5 * users[t, j, 3], 0.5 * users[t, j, 4])  # fmt: skip
+                g = _gap_cs_above(ax, ay, ca, sa, hla, hwa, users[t, j, 0], users[t, j, 1],
+                                  oc[j], os_[j], 0.5 * users[t, j, 3], 0.5 * users[t, j, 4],
+                                  best)  # fmt: skip
                 if g < best or (g == best and j < arg):
                     best = g
                     arg = j
@@ -344,9 +400,10 @@ def min_gaps_batch_kernel(
                     reach = rad + orad[t, j] + max(best, 0.0)
                     if dx * dx + dy * dy > reach * reach:
                         continue
-                    g = _gap_cs(ax, ay, ca, sa, hla, hwa, users[t, j, 0], users[t, j, 1],
-                                oc[t, j], os_[t, j], 0.5 * users[t, j, 3],
-                                0.5 * users[t, j, 4])  # fmt: skip
+                    g = _gap_cs_above(ax, ay, ca, sa, hla, hwa, users[t, j, 0],
+                                      users[t, j, 1], oc[t, j], os_[t, j],
+                                      0.5 * users[t, j, 3], 0.5 * users[t, j, 4],
+                                      best)  # fmt: skip
                     if g < best or (g == best and j < arg):
                         best = g
                         arg = j

@@ -32,6 +32,7 @@ once, loading it from the cache a fraction of a second.
 
 from __future__ import annotations
 
+import enum
 import functools
 import hashlib
 import importlib
@@ -46,7 +47,7 @@ from roadtrain.jit import CompiledFunction, generated_module, numba_module_for, 
 from roadtrain.models.one_track_equations import AXLE_OUT_SIZE, UNIT_OUT_SIZE
 from roadtrain.sim import fast_rhs
 
-__all__ = ["Kernel", "kernel_for", "STATUS_OK", "STATUS_DIVERGED"]
+__all__ = ["Integrator", "Kernel", "kernel_for", "STATUS_OK", "STATUS_DIVERGED"]
 
 STATUS_OK = 0
 STATUS_DIVERGED = 1
@@ -96,6 +97,68 @@ def rhs_record(x, u, unit_real, unit_int, axle_real, axle_int, tyre_params, scal
     call_compiled(fast[1], x, u, fast_q, out, units_row, axles_row, poses_row)
     return out
 """
+
+#: Sub-step of the classical Runge-Kutta scheme (4 evaluations of the equations).
+_RK4_STAGES = """\
+        for sub in range(n_sub):
+            ts = t + sub * h
+            if sub > 0:
+                output(ts, x, ctrl_params, ctrl_state, u)
+            if sub > 0 or not recording:
+                k1 = rhs(x, u, unit_real, unit_int, axle_real, axle_int, tyre_params,
+                         scalars, unit_out, axle_out, fast, fast_q, b1)
+            for j in range(nx):
+                stage[j] = x[j] + 0.5 * h * k1[j]
+            output(ts + 0.5 * h, stage, ctrl_params, ctrl_state, u)
+            k2 = rhs(stage, u, unit_real, unit_int, axle_real, axle_int, tyre_params,
+                     scalars, unit_out, axle_out, fast, fast_q, b2)
+            for j in range(nx):
+                stage[j] = x[j] + 0.5 * h * k2[j]
+            k3 = rhs(stage, u, unit_real, unit_int, axle_real, axle_int, tyre_params,
+                     scalars, unit_out, axle_out, fast, fast_q, b3)
+            for j in range(nx):
+                stage[j] = x[j] + h * k3[j]
+            output(ts + h, stage, ctrl_params, ctrl_state, u)
+            k4 = rhs(stage, u, unit_real, unit_int, axle_real, axle_int, tyre_params,
+                     scalars, unit_out, axle_out, fast, fast_q, b4)
+            for j in range(nx):
+                x[j] = x[j] + h / 6.0 * (k1[j] + 2.0 * k2[j] + 2.0 * k3[j] + k4[j])
+"""
+
+#: Sub-step of Heun's scheme (explicit trapezoid, second order, 2 evaluations of the
+#: equations; the controller's output is taken at both ends like RK4's first and last stage).
+_HEUN_STAGES = """\
+        for sub in range(n_sub):
+            ts = t + sub * h
+            if sub > 0:
+                output(ts, x, ctrl_params, ctrl_state, u)
+            if sub > 0 or not recording:
+                k1 = rhs(x, u, unit_real, unit_int, axle_real, axle_int, tyre_params,
+                         scalars, unit_out, axle_out, fast, fast_q, b1)
+            for j in range(nx):
+                stage[j] = x[j] + h * k1[j]
+            output(ts + h, stage, ctrl_params, ctrl_state, u)
+            k2 = rhs(stage, u, unit_real, unit_int, axle_real, axle_int, tyre_params,
+                     scalars, unit_out, axle_out, fast, fast_q, b2)
+            for j in range(nx):
+                x[j] = x[j] + 0.5 * h * (k1[j] + k2[j])
+"""
+
+
+class Integrator(enum.Enum):
+    """Fixed-step scheme of a kernel (each output step cut into the same sub-steps).
+
+    ``RK4``: classical Runge-Kutta, fourth order, 4 evaluations of the equations per sub-step
+    (the default everywhere). ``HEUN``: Heun's explicit trapezoid rule, second order, 2
+    evaluations (Hairer, Norsett and Wanner, *Solving ODEs I*, II.1); its accuracy at a given
+    step is the caller's to prove (the TSP tests it against a 0.01 s RK4 reference).
+    """
+
+    RK4 = "rk4"
+    HEUN = "heun"
+
+
+_STAGES = {Integrator.RK4: _RK4_STAGES, Integrator.HEUN: _HEUN_STAGES}
 
 #: The standstill lock of a controller with a ``hold`` function (:func:`kernel_for`): while
 #: it returns true the plant is at rest, held by locked brakes (static friction): every rate
@@ -171,30 +234,7 @@ def run(x0, t0, dt, n_steps, nq, base_substeps, tau_per_speed, v_eps, ctrl_param
                         scalars, unit_out, axle_out, fast, fast_q, b1, units, axles, poses)
         n_sub = substeps(x, nq, dt, tau_per_speed, v_eps, base_substeps)
         h = dt / n_sub
-        for sub in range(n_sub):
-            ts = t + sub * h
-            if sub > 0:
-                output(ts, x, ctrl_params, ctrl_state, u)
-            if sub > 0 or not recording:
-                k1 = rhs(x, u, unit_real, unit_int, axle_real, axle_int, tyre_params,
-                         scalars, unit_out, axle_out, fast, fast_q, b1)
-            for j in range(nx):
-                stage[j] = x[j] + 0.5 * h * k1[j]
-            output(ts + 0.5 * h, stage, ctrl_params, ctrl_state, u)
-            k2 = rhs(stage, u, unit_real, unit_int, axle_real, axle_int, tyre_params,
-                     scalars, unit_out, axle_out, fast, fast_q, b2)
-            for j in range(nx):
-                stage[j] = x[j] + 0.5 * h * k2[j]
-            k3 = rhs(stage, u, unit_real, unit_int, axle_real, axle_int, tyre_params,
-                     scalars, unit_out, axle_out, fast, fast_q, b3)
-            for j in range(nx):
-                stage[j] = x[j] + h * k3[j]
-            output(ts + h, stage, ctrl_params, ctrl_state, u)
-            k4 = rhs(stage, u, unit_real, unit_int, axle_real, axle_int, tyre_params,
-                     scalars, unit_out, axle_out, fast, fast_q, b4)
-            for j in range(nx):
-                x[j] = x[j] + h / 6.0 * (k1[j] + 2.0 * k2[j] + 2.0 * k3[j] + k4[j])
-        finite = True
+{stages}        finite = True
         for j in range(nx):
             xj = x[j]
             if abs(xj) < SMALLEST_NORMAL:
@@ -447,7 +487,13 @@ class Kernel:
 
 
 @functools.cache
-def kernel_for(dynamics: Callable[..., Any], output: Any, update: Any, hold: Any = None) -> Kernel:
+def kernel_for(
+    dynamics: Callable[..., Any],
+    output: Any,
+    update: Any,
+    hold: Any = None,
+    integrator: Integrator = Integrator.RK4,
+) -> Kernel:
     """The kernel specialised for a generic ``dynamics`` function and a controller pair.
 
     For the equations :mod:`roadtrain.sim.fast_rhs` can compile (the one-track model), the
@@ -458,6 +504,8 @@ def kernel_for(dynamics: Callable[..., Any], output: Any, update: Any, hold: Any
     true, the rates ``x[nq:]`` are zero and the step is not integrated (a stopped vehicle held
     by its brakes; the driver's emergency brake, :func:`roadtrain.driver.kernel.driver_hold`).
     Without it the generated kernel is unchanged.
+
+    ``integrator``: the scheme of each sub-step (:class:`Integrator`, default RK4).
     """
     from roadtrain.backends import is_generic
     from roadtrain.models.one_track_equations import unit_poses
@@ -493,6 +541,7 @@ def kernel_for(dynamics: Callable[..., Any], output: Any, update: Any, hold: Any
             update_digest=update_digest,
             hold_import=hold_import,
             hold_block=hold_block,
+            stages=_STAGES[Integrator(integrator)],
             fast_digest=fast_rhs._generator_digest()[:16],
             unit_out_size=UNIT_OUT_SIZE,
             axle_out_size=AXLE_OUT_SIZE,

@@ -4,6 +4,7 @@ Layer 5 (DESIGN.md section 2): imports driver, traffic, sim, models, geometry an
 pbs, viz or cli.
 """
 
+from roadtrain.sim.kernel import Integrator
 from roadtrain.tsp.arbiter import Choice, choose
 from roadtrain.tsp.candidates import Candidate, Manoeuvre
 from roadtrain.tsp.config import CostWeights, TrafficModel, TSPConfig, lateral_limit
@@ -26,6 +27,7 @@ __all__ = [
     "Margins",
     "Situation",
     "TSPConfig",
+    "Integrator",
     "TrafficModel",
     "TrafficSituationPredictor",
     "UserForecast",

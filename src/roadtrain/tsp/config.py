@@ -16,6 +16,7 @@ from dataclasses import dataclass
 
 from roadtrain.errors import RoadtrainValidationError
 from roadtrain.quantities import check_nonnegative, check_positive, quantity
+from roadtrain.sim.kernel import Integrator
 from roadtrain.units import G
 
 __all__ = [
@@ -147,6 +148,13 @@ class TSPConfig:
         faster in one compiled loop than with a thread launch per call, most of all on a busy
         machine (``benchmarks/bench_tsp.py`` times both); worth it for many situations in one
         :meth:`~roadtrain.tsp.TrafficSituationPredictor.predict_many` call.
+    integrator
+        Scheme of the candidates' integration (:class:`~roadtrain.sim.kernel.Integrator`).
+        Default ``HEUN`` (second order, half the evaluations of RK4): at 0.05 s its peak lateral
+        acceleration of the last unit and its lateral offsets are as close to a 0.01 s RK4
+        reference as RK4's own at 0.05 s (``tests/unit/tsp/test_tsp_integrator.py``); ``RK4``
+        is what :class:`~roadtrain.sim.Simulation` integrates with, so a prediction then equals
+        an open-loop simulation to round-off (acceptance test 3).
     """
 
     horizon: float = quantity("s", default=10.0)
@@ -166,6 +174,7 @@ class TSPConfig:
     traffic: TrafficModel = TrafficModel.FORECAST
     comfortable_deceleration: float = quantity("m/s^2", default=2.0)
     parallel: bool = False
+    integrator: Integrator = Integrator.HEUN
 
     def __post_init__(self) -> None:
         for name in (
@@ -187,6 +196,10 @@ class TSPConfig:
             "window_ahead",
         ):
             check_nonnegative(name, getattr(self, name))
+        if not isinstance(self.integrator, Integrator):
+            raise RoadtrainValidationError(
+                "integrator", self.integrator, f"must be one of {[m.name for m in Integrator]}"
+            )
         if not isinstance(self.traffic, TrafficModel):
             raise RoadtrainValidationError(
                 "traffic", self.traffic, f"must be one of {[m.name for m in TrafficModel]}"

@@ -16,7 +16,12 @@ import numpy as np
 
 from roadtrain.driver.kernel import (
     C_H,
+    C_LANES,
+    P_DS,
+    P_N,
     P_NL,
+    P_ROAD,
+    P_S0,
     _global_index,
     _interp,
     _lane_centre,
@@ -43,6 +48,31 @@ def _lane_of(params, s, d):  # type: ignore[no-untyped-def]
 
 
 @njit
+def _interp_at(params, col, i, w):  # type: ignore[no-untyped-def]
+    """Column ``col`` of the road block at sample ``i`` plus fraction ``w`` (from
+    :func:`_sample_at`), the arithmetic of :func:`~roadtrain.driver.kernel._interp`."""
+    n = int(params[P_N])
+    base = int(params[P_ROAD]) + col * n
+    if w < 0.0:
+        return params[base + i]
+    return (1.0 - w) * params[base + i] + w * params[base + i + 1]
+
+
+@njit
+def _sample_at(params, s):  # type: ignore[no-untyped-def]
+    """Sample index and fraction of station ``s`` (``w < 0``: clamped to the end sample ``i``),
+    so that several columns are interpolated at one station with one index computation."""
+    n = int(params[P_N])
+    u = (s - params[P_S0]) / params[P_DS]
+    if u <= 0.0:
+        return 0, -1.0
+    if u >= n - 1:
+        return n - 1, -1.0
+    i = int(math.floor(u))
+    return i, u - i
+
+
+@njit
 def road_margins(  # type: ignore[no-untyped-def]
     params, poses, box_geo, axle_geo, target_final, boxes, road, corridor
 ):
@@ -64,13 +94,31 @@ def road_margins(  # type: ignore[no-untyped-def]
         Outputs: unit boxes; least margin of any corner or axle end inside the road edges;
         least margin inside the corridor of lanes the candidate may use (the lanes touched at
         the start and the final lane, and those between).
+
+    Only the extreme points matter: a point ``(a, b)`` of a unit's frame (``a`` ahead of the
+    box centre, ``b`` to the left) lies at ``d = d_c + a sin(psi - h_r) + b cos(psi - h_r)``
+    across the road, so the corners reach ``d_c +- (l/2 |sin| + w/2 |cos|)`` and the ends of an
+    axle ``d_c + a_k sin +- t_k |cos|``; the margins are those of every corner and axle end
+    (equal to checking each point, to round-off).
     """
     n_c, n_t, n_u = poses.shape[0], poses.shape[1], poses.shape[2]
     n_a = axle_geo.shape[0]
     nl = int(params[P_NL])
     guess = np.zeros(n_u, dtype=np.int64)
-    px = np.empty(4 + 2 * n_a)
-    py = np.empty(4 + 2 * n_a)
+    # per unit: half sizes, and its axles' offsets from the box centre and half tracks
+    first = np.zeros(n_u + 1, dtype=np.int64)
+    for k in range(n_a):
+        first[int(axle_geo[k, 0]) + 1] += 1
+    for u in range(n_u):
+        first[u + 1] += first[u]
+    ax_off = np.empty(n_a)
+    ax_half = np.empty(n_a)
+    fill = first[:n_u].copy()
+    for k in range(n_a):
+        u = int(axle_geo[k, 0])
+        ax_off[fill[u]] = axle_geo[k, 1] - box_geo[u, 0]
+        ax_half[fill[u]] = axle_geo[k, 2]
+        fill[u] += 1
     for c in range(n_c):
         lo = nl
         hi = -1
@@ -80,13 +128,11 @@ def road_margins(  # type: ignore[no-untyped-def]
             d_max = -math.inf
             s_ref = 0.0
             for u in range(n_u):
-                x0 = poses[c, t, u, 0]
-                y0 = poses[c, t, u, 1]
                 psi = poses[c, t, u, 2]
                 cp = math.cos(psi)
                 sp = math.sin(psi)
-                cx = x0 + box_geo[u, 0] * cp
-                cy = y0 + box_geo[u, 0] * sp
+                cx = poses[c, t, u, 0] + box_geo[u, 0] * cp
+                cy = poses[c, t, u, 1] + box_geo[u, 0] * sp
                 boxes[c, t, u, 0] = cx
                 boxes[c, t, u, 1] = cy
                 boxes[c, t, u, 2] = psi
@@ -98,41 +144,48 @@ def road_margins(  # type: ignore[no-untyped-def]
                 guess[u] = idx
                 if u == 0:
                     s_ref = s
-                hr = _interp(params, C_H, s)
+                i, w = _sample_at(params, s)
+                hr = _interp_at(params, C_H, i, w)
                 nx = -math.sin(hr)
                 ny = math.cos(hr)
-                hl = 0.5 * box_geo[u, 1]
-                hw = 0.5 * box_geo[u, 2]
-                n_p = 0
-                for a_sign in (-1.0, 1.0):
-                    for b_sign in (-1.0, 1.0):
-                        px[n_p] = a_sign * hl * cp - b_sign * hw * sp
-                        py[n_p] = a_sign * hl * sp + b_sign * hw * cp
-                        n_p += 1
-                for k in range(n_a):
-                    if int(axle_geo[k, 0]) != u:
-                        continue
-                    ax = axle_geo[k, 1] - box_geo[u, 0]
-                    for b_sign in (-1.0, 1.0):
-                        px[n_p] = ax * cp - b_sign * axle_geo[k, 2] * sp
-                        py[n_p] = ax * sp + b_sign * axle_geo[k, 2] * cp
-                        n_p += 1
-                right = _lane_centre(params, 0, s) - 0.5 * _lane_width(params, 0, s)
-                left = _lane_centre(params, nl - 1, s) + 0.5 * _lane_width(params, nl - 1, s)
-                for j in range(n_p):
-                    dj = d + nx * px[j] + ny * py[j]
-                    m_road = min(m_road, left - dj, dj - right)
-                    d_min = min(d_min, dj)
-                    d_max = max(d_max, dj)
+                # sin and cos of the heading relative to the road (projections on its normal)
+                sr = nx * cp + ny * sp
+                cr = ny * cp - nx * sp
+                acr = abs(cr)
+                reach = 0.5 * box_geo[u, 1] * abs(sr) + 0.5 * box_geo[u, 2] * acr
+                hi_u = reach
+                lo_u = -reach
+                for k in range(first[u], first[u + 1]):
+                    along = ax_off[k] * sr
+                    across = ax_half[k] * acr
+                    hi_u = max(hi_u, along + across)
+                    lo_u = min(lo_u, along - across)
+                # road edges: lane centres then widths, lanes right to left
+                right = _interp_at(params, C_LANES, i, w) - 0.5 * _interp_at(
+                    params, C_LANES + nl, i, w
+                )
+                left = _interp_at(params, C_LANES + nl - 1, i, w) + 0.5 * _interp_at(
+                    params, C_LANES + 2 * nl - 1, i, w
+                )
+                top = d + hi_u
+                bottom = d + lo_u
+                m_road = min(m_road, left - top, bottom - right)
+                d_min = min(d_min, bottom)
+                d_max = max(d_max, top)
             road[c, t] = m_road
             if t == 0:
                 lo = min(_lane_of(params, s_ref, d_min), int(target_final[c]))
                 hi = max(_lane_of(params, s_ref, d_max), int(target_final[c]))
                 lo = min(max(lo, 0), nl - 1)
                 hi = min(max(hi, 0), nl - 1)
-            c_right = _lane_centre(params, lo, s_ref) - 0.5 * _lane_width(params, lo, s_ref)
-            c_left = _lane_centre(params, hi, s_ref) + 0.5 * _lane_width(params, hi, s_ref)
-            corridor[c, t] = min(c_left - d_max, d_min - c_right)
+            i, w = _sample_at(params, s_ref)
+            e_right = _interp_at(params, C_LANES + lo, i, w) - 0.5 * _interp_at(
+                params, C_LANES + nl + lo, i, w
+            )
+            e_left = _interp_at(params, C_LANES + hi, i, w) + 0.5 * _interp_at(
+                params, C_LANES + nl + hi, i, w
+            )
+            corridor[c, t] = min(e_left - d_max, d_min - e_right)
 
 
 @njit
@@ -191,3 +244,20 @@ def unit_frenet(params, boxes, frenet):  # type: ignore[no-untyped-def]
                 frenet[c, t, u, 0] = s
                 frenet[c, t, u, 1] = d
                 frenet[c, t, u, 2] = boxes[c, t, u, 2] - _interp(params, C_H, s)
+
+
+@njit
+def stretch_boxes(boxes, speed, time_gap, out):  # type: ignore[no-untyped-def]
+    """Fill ``out (T, M, 5)`` with the boxes ``(T, M, 5)`` stretched forward by ``speed (T, M)
+    * time_gap (M,)`` [m]: the centre moves half that along the heading and the length grows
+    by it, so the rear stays (:func:`~roadtrain.tsp.traffic_forecast.stretch`)."""
+    n_t, n_m = boxes.shape[0], boxes.shape[1]
+    for t in range(n_t):
+        for m in range(n_m):
+            extra = speed[t, m] * time_gap[m]
+            h = boxes[t, m, 2]
+            out[t, m, 0] = boxes[t, m, 0] + 0.5 * extra * math.cos(h)
+            out[t, m, 1] = boxes[t, m, 1] + 0.5 * extra * math.sin(h)
+            out[t, m, 2] = h
+            out[t, m, 3] = boxes[t, m, 3] + extra
+            out[t, m, 4] = boxes[t, m, 4]

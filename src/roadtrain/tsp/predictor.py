@@ -256,12 +256,12 @@ class TrafficSituationPredictor:
         next_all = states.copy()
         run_rows(
             self.system, rows, x0s, next_all, duration=cfg.cycle, dt=cfg.dt, record=False,
-            parallel=cfg.parallel,
+            parallel=cfg.parallel, integrator=cfg.integrator,
         )  # fmt: skip
         # the whole horizon in one uninterrupted run, as an open-loop simulation would do it
         raw = run_rows(
             self.system, rows, x0s, states, duration=cfg.horizon, dt=cfg.dt,
-            parallel=cfg.parallel,
+            parallel=cfg.parallel, integrator=cfg.integrator,
         )  # fmt: skip
         ok_all = raw["status"] == 0
         t_cand = (_time.perf_counter() - tic) / len(situations)

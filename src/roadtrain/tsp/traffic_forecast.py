@@ -24,6 +24,7 @@ from roadtrain.traffic.prediction import (
     Predictor,
     SubjectPath,
 )
+from roadtrain.tsp.kernels import stretch_boxes
 
 __all__ = ["UserForecast", "forecast_users", "conditioned_forecast"]
 
@@ -104,11 +105,11 @@ def forecast_users(
 
 def stretch(boxes: FloatArray, speed: FloatArray, time_gap: FloatArray) -> FloatArray:
     """Boxes ``(T, M, 5)`` stretched forward by ``speed (T, M) * time_gap (M,)`` [m] (a copy)."""
-    out = np.array(boxes, dtype=float)
-    extra = speed * np.asarray(time_gap, dtype=float)[None, :]
-    out[..., 0] += 0.5 * extra * np.cos(out[..., 2])
-    out[..., 1] += 0.5 * extra * np.sin(out[..., 2])
-    out[..., 3] += extra
+    b = np.ascontiguousarray(boxes, dtype=float)
+    v = np.ascontiguousarray(np.broadcast_to(speed, b.shape[:2]), dtype=float)
+    gap = np.ascontiguousarray(np.broadcast_to(time_gap, b.shape[1:2]), dtype=float)
+    out = np.empty_like(b)
+    stretch_boxes(b, v, gap, out)
     return out
 
 

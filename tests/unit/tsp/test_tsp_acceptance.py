@@ -9,7 +9,14 @@ from tsp_support import no_users
 from roadtrain.driver import DriverMode, ModeSchedule, TwoPointDriver, lvc_driver
 from roadtrain.driver import kernel as K
 from roadtrain.sim.stepper import Stepper
-from roadtrain.tsp import CONSTRAINTS, Manoeuvre, TrafficSituationPredictor, UserForecast
+from roadtrain.tsp import (
+    CONSTRAINTS,
+    Integrator,
+    Manoeuvre,
+    TrafficSituationPredictor,
+    TSPConfig,
+    UserForecast,
+)
 
 V80 = 80.0 / 3.6
 
@@ -55,7 +62,10 @@ def test_prediction_equals_open_loop_simulation_from_a_mid_manoeuvre_state(
     )
     reference = TwoPointDriver(a_double, highway_3, lvc_driver(), lane_id=-2, schedule=schedule)
     whole = reference.simulation(duration=t0 + 10.0, speed=V80, dt=0.05).run()
-    tsp = TrafficSituationPredictor(a_double, highway_3)
+    # the simulation integrates with RK4; the predictor's default scheme is Heun's (its
+    # accuracy: test_tsp_integrator.py), so the twin is predicted with RK4 here
+    rk4 = TSPConfig(integrator=Integrator.RK4)
+    tsp = TrafficSituationPredictor(a_double, highway_3, config=rk4)
     cycle = tsp.predict(stepper.state, stepper.controller_state, no_users(), now=t0)
     names = [c.manoeuvre for c in cycle.candidates]
     assert Manoeuvre.ABORT in names and Manoeuvre.LANE_CHANGE_LEFT not in names
