@@ -360,10 +360,14 @@ def min_gaps_batch_kernel(
     ``users (T, N, 5)``.
 
     The users' cos/sin and circumscribed radii are computed once per step for every
-    candidate. Broad phase: a pair is skipped when the circumscribed circles are apart by more
-    than the best gap found so far (``|c| - R_a - R_b`` bounds the gap from below, so a skipped
-    pair can neither be nearer nor tie), the nearest user of the previous step tried first;
-    only the pairs left get the exact separating-axis gap. The result equals the least gap of
+    candidate. Broad phase, every bound strict so that a skipped pair can neither be nearer
+    nor tie: each unit's gap to its nearest user of the previous step bounds its least gap
+    from above; a user farther than the largest of those bounds from the circle around the
+    whole vehicle is skipped for every unit at once; then, per unit, a pair is skipped when
+    the circumscribed circles are apart by more than the best gap so far (``|c| - R_a - R_b``
+    bounds the gap from below), and the corner distances of a pair are skipped when its boxes
+    are apart on an edge normal by more than that (:func:`_gap_cs_above`); only the pairs
+    left get the exact separating-axis gap. The result equals the least gap of
     every pair (:func:`pairwise_gaps_kernel`) exactly, ties to the lowest user index.
     """
     c_n, t_n, u_n, n_n = units.shape[0], units.shape[1], units.shape[2], users.shape[1]
@@ -377,9 +381,51 @@ def min_gaps_batch_kernel(
             os_[t, j] = math.sin(h)
             orad[t, j] = 0.5 * math.sqrt(users[t, j, 3] ** 2 + users[t, j, 4] ** 2)
     previous = np.empty(u_n, dtype=np.int64)
+    seed = np.empty(u_n)
+    near = np.empty(n_n, dtype=np.int64)
     for c in range(c_n):
         previous[:] = -1
         for t in range(t_n):
+            # each unit's gap to its nearest user of the last step bounds its least gap from
+            # above; with B the largest of those, a user whose distance to the circle around
+            # the whole vehicle exceeds B can be no unit's nearest: one test per user and step
+            lo_x = lo_y = np.inf
+            hi_x = hi_y = -np.inf
+            bound = -np.inf
+            for u in range(u_n):
+                lo_x = min(lo_x, units[c, t, u, 0])
+                hi_x = max(hi_x, units[c, t, u, 0])
+                lo_y = min(lo_y, units[c, t, u, 1])
+                hi_y = max(hi_y, units[c, t, u, 1])
+                j = previous[u]
+                if j < 0:
+                    seed[u] = np.inf
+                else:
+                    seed[u] = _gap_cs(
+                        units[c, t, u, 0], units[c, t, u, 1], math.cos(units[c, t, u, 2]),
+                        math.sin(units[c, t, u, 2]), 0.5 * units[c, t, u, 3],
+                        0.5 * units[c, t, u, 4], users[t, j, 0], users[t, j, 1], oc[t, j],
+                        os_[t, j], 0.5 * users[t, j, 3], 0.5 * users[t, j, 4],
+                    )  # fmt: skip
+                    if seed[u] != seed[u]:
+                        seed[u] = np.inf  # NaN boxes (a diverged candidate): no gap, as below
+                bound = max(bound, seed[u])
+            vx = 0.5 * (lo_x + hi_x)
+            vy = 0.5 * (lo_y + hi_y)
+            v_rad = 0.0
+            for u in range(u_n):
+                hl = 0.5 * units[c, t, u, 3]
+                hw = 0.5 * units[c, t, u, 4]
+                du = math.sqrt((units[c, t, u, 0] - vx) ** 2 + (units[c, t, u, 1] - vy) ** 2)
+                v_rad = max(v_rad, du + math.sqrt(hl * hl + hw * hw))
+            n_near = 0
+            for j in range(n_n):
+                dx = users[t, j, 0] - vx
+                dy = users[t, j, 1] - vy
+                reach = v_rad + orad[t, j] + max(bound, 0.0)
+                if dx * dx + dy * dy <= reach * reach or not math.isfinite(bound):
+                    near[n_near] = j
+                    n_near += 1
             for u in range(u_n):
                 ax = units[c, t, u, 0]
                 ay = units[c, t, u, 1]
@@ -388,12 +434,12 @@ def min_gaps_batch_kernel(
                 rad = math.sqrt(hla * hla + hwa * hwa)
                 ca = math.cos(units[c, t, u, 2])
                 sa = math.sin(units[c, t, u, 2])
-                best = np.inf
-                arg = -1
                 first = previous[u]
-                for k in range(-1, n_n):
-                    j = first if k < 0 else k
-                    if j < 0 or (k >= 0 and j == first):
+                best = seed[u]
+                arg = first if best < np.inf else -1
+                for k in range(n_near):
+                    j = near[k]
+                    if j == first:
                         continue
                     dx = users[t, j, 0] - ax
                     dy = users[t, j, 1] - ay

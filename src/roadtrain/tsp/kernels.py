@@ -30,7 +30,7 @@ from roadtrain.driver.kernel import (
 )
 from roadtrain.jit import njit
 
-__all__ = ["road_margins", "fill_margins", "unit_frenet"]
+__all__ = ["road_margins", "fill_margins", "unit_frenet", "stretch_boxes", "cost_terms"]
 
 
 @njit
@@ -261,3 +261,55 @@ def stretch_boxes(boxes, speed, time_gap, out):  # type: ignore[no-untyped-def]
             out[t, m, 2] = h
             out[t, m, 3] = boxes[t, m, 3] + extra
             out[t, m, 4] = boxes[t, m, 4]
+
+
+@njit
+def cost_terms(speed, ay, values, gaps, dt, out, violated):  # type: ignore[no-untyped-def]
+    """The arbiter's per-candidate terms in one pass (:mod:`roadtrain.tsp.arbiter`).
+
+    From the speed ``(C, T)`` [m/s], the units' lateral accelerations ``(C, T, U)`` [m/s^2],
+    the margins ``values (C, K, T)`` and the unit gaps ``(C, T, U)`` [m], fill ``out (C, 4)``
+    with the distance covered (trapezoid rule) [m], the rms jerk (second difference of the
+    speed over ``dt`` [s]) [m/s^3], the peak ``|a_y|`` of any unit [m/s^2] and the least gap
+    [m] (NaN if any value is, as numpy's max and min), and ``violated (C,)`` with whether any
+    margin is negative (a NaN margin counts as met, as ``values < 0`` does).
+    """
+    n_c, n_t = speed.shape[0], speed.shape[1]
+    n_u = ay.shape[2]
+    n_k = values.shape[1]
+    for c in range(n_c):
+        dist = 0.0
+        for t in range(1, n_t):
+            dist += 0.5 * (speed[c, t] + speed[c, t - 1])
+        out[c, 0] = dist * dt
+        acc2 = 0.0
+        n_j = n_t - 2
+        for t in range(n_j):
+            a0 = (speed[c, t + 1] - speed[c, t]) / dt
+            a1 = (speed[c, t + 2] - speed[c, t + 1]) / dt
+            jerk = (a1 - a0) / dt
+            acc2 += jerk * jerk
+        out[c, 1] = math.sqrt(acc2 / n_j) if n_j > 0 else 0.0
+        peak = 0.0
+        low = math.inf
+        for t in range(n_t):
+            for u in range(n_u):
+                # NaN (a diverged candidate) wins, as in numpy's max and min
+                a = abs(ay[c, t, u])
+                if a != a:
+                    peak = math.nan
+                elif a > peak:
+                    peak = a
+                g = gaps[c, t, u]
+                if g != g:
+                    low = math.nan
+                elif g < low:
+                    low = g
+        out[c, 2] = peak
+        out[c, 3] = low
+        bad = False
+        for k in range(n_k):
+            for t in range(n_t):
+                if values[c, k, t] < 0.0:
+                    bad = True
+        violated[c] = bad

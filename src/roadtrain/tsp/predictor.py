@@ -35,7 +35,7 @@ from roadtrain.tsp.arbiter import Choice, choose
 from roadtrain.tsp.candidates import Candidate, Manoeuvre, candidate_rows, rebase_state
 from roadtrain.tsp.config import TrafficModel, TSPConfig, lateral_limit
 from roadtrain.tsp.constraints import CONSTRAINTS, Margins, check
-from roadtrain.tsp.kernels import road_margins, unit_frenet
+from roadtrain.tsp.kernels import cost_terms, road_margins, unit_frenet
 from roadtrain.tsp.traffic_forecast import UserForecast, conditioned_forecast, stretch
 
 __all__ = ["TrafficSituationPredictor", "CycleResult", "Situation", "vehicle_geometry"]
@@ -391,22 +391,23 @@ class TrafficSituationPredictor:
             comfortable_deceleration=cfg.comfortable_deceleration,
         )
         tuc = _time.perf_counter()
-        nq = self.model.nq
-        progress = np.sum(0.5 * (xs[:, 1:, nq] + xs[:, :-1, nq]), axis=1) * cfg.dt
-        acc = np.diff(xs[:, :, nq], axis=1) / cfg.dt
-        jerk = np.diff(acc, axis=1) / cfg.dt
-        rms_jerk = np.sqrt(np.mean(jerk**2, axis=1)) if jerk.shape[1] else np.zeros(n)
-        peak = np.abs(units[..., 7]).max(axis=(1, 2))
+        # distance covered, rms jerk, peak |a_y|, least gap and any violation: one pass
+        terms = np.empty((n, 4))
+        broken = np.empty(n, dtype=np.bool_)
+        cost_terms(
+            np.ascontiguousarray(xs[:, :, self.model.nq]), np.ascontiguousarray(units[..., 7]),
+            margins.values, margins.unit_gaps, cfg.dt, terms, broken,
+        )  # fmt: skip
         ends_right = states[:, K.S_TARGET] < 0.5
-        violated = margins.violated() | ~ok
+        violated = broken | ~ok
         choice = choose(
             cands,
             violated=violated,
             infeasible=infeasible,
-            progress=progress,
-            peak_lateral=peak,
-            rms_jerk=rms_jerk,
-            min_gap=margins.unit_gaps.min(axis=(1, 2)),
+            progress=terms[:, 0],
+            peak_lateral=terms[:, 2],
+            rms_jerk=terms[:, 1],
+            min_gap=terms[:, 3],
             ends_rightmost=ends_right,
             desired_distance=self.parameters.speed.desired_speed * cfg.horizon,
             lateral_limit=self.lateral_limit,

@@ -8,7 +8,7 @@ and the road users ahead as the driver's lead objects per lane.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, fields
 
 import numpy as np
 from numpy.typing import NDArray
@@ -90,17 +90,37 @@ def forecast_users(
     ahead = ahead[np.argsort(rear[ahead])][:MAX_LEADS]
     const_acc = isinstance(model, ConstantAccelerationPredictor)
     sampled = set(samples.lane_ids)
-    leads = tuple(
-        LeadObject(
-            position=float(rear[i]),
-            speed=float(max(snap.speed[i], 0.0)),
-            acceleration=float(snap.acceleration[i]) if const_acc else 0.0,
-            lane_id=int(snap.lane[i]) if int(snap.lane[i]) in sampled else 0,
-        )
-        for i in ahead
-    )
+    position = rear[ahead].tolist()
+    speeds = np.maximum(snap.speed[ahead], 0.0).tolist()
+    accel = snap.acceleration[ahead].tolist() if const_acc else [0.0] * ahead.size
+    lanes = [lane if lane in sampled else 0 for lane in snap.lane[ahead].tolist()]
+    leads = _leads(position, speeds, accel, lanes)
     times = np.asarray(traffic.times[:n_t], dtype=np.float64)
     return UserForecast(times, boxes, owner, leads, speed, snap, table, float(time_gap))
+
+
+def _leads(
+    position: list[float], speed: list[float], acceleration: list[float], lane: list[int]
+) -> tuple[LeadObject, ...]:
+    """Lead objects from their columns: checked once for all (finite, speed >= 0), then built
+    without the per-object checks; any bad value is built the checked way, which names it."""
+    values = np.array([position, speed, acceleration], dtype=float)
+    if not (np.all(np.isfinite(values)) and all(v >= 0.0 for v in speed)):
+        return tuple(
+            LeadObject(position=p, speed=v, acceleration=a, lane_id=k)  # raises, naming it
+            for p, v, a, k in zip(position, speed, acceleration, lane, strict=True)
+        )
+    out = []
+    for row in zip(position, speed, acceleration, lane, strict=True):
+        lead = object.__new__(LeadObject)
+        for name, value in zip(_LEAD_FIELDS, row, strict=True):
+            object.__setattr__(lead, name, value)
+        out.append(lead)
+    return tuple(out)
+
+
+#: the fields of a lead object, in the order :func:`_leads` fills them
+_LEAD_FIELDS = tuple(f.name for f in fields(LeadObject))
 
 
 def stretch(boxes: FloatArray, speed: FloatArray, time_gap: FloatArray) -> FloatArray:

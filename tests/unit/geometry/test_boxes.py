@@ -282,3 +282,41 @@ def test_batch_broad_phase_equals_checking_every_pair() -> None:
     assert np.all(np.isinf(empty)) and np.all(none == -1)
     with pytest.raises(RoadtrainValidationError, match="users.shape"):
         nearest_users_batch(units, users[:-1])
+
+
+def test_batch_gaps_of_a_vehicle_in_traffic_equal_every_pair_and_nan_gives_no_gap() -> None:
+    """A 4-unit vehicle driving through a queue of cars (the TSP case, where the vehicle-wide
+    bound skips most users): bit for bit the least of every pair's gap and its first argmin.
+    Steps where the vehicle's boxes are NaN (a diverged candidate) give ``+inf`` and -1."""
+    from roadtrain.geometry import min_gaps_batch_kernel
+
+    rng = np.random.default_rng(11)
+    n_c, n_t, n_n = 3, 60, 24
+    t = np.arange(n_t) * 0.5
+    units = np.zeros((n_c, n_t, 4, 5))
+    for u, (back, length) in enumerate([(0.0, 6.0), (7.0, 13.6), (21.0, 3.0), (25.0, 13.6)]):
+        units[:, :, u, 0] = 22.0 * t[None, :] - back
+        units[:, :, u, 1] = (
+            np.linspace(0.0, 3.5, n_t)[None, :] * np.array([0.0, 1.0, -1.0])[:, None]
+        )
+        units[:, :, u, 2] = rng.normal(0.0, 0.05, (n_c, n_t))
+        units[:, :, u, 3] = length
+        units[:, :, u, 4] = 2.55
+    users = np.zeros((n_t, n_n, 5))
+    start = rng.uniform(-200.0, 600.0, n_n)
+    speed = rng.uniform(15.0, 30.0, n_n)
+    users[:, :, 0] = start[None, :] + speed[None, :] * t[:, None]
+    users[:, :, 1] = rng.choice([-3.5, 0.0, 3.5], n_n)[None, :]
+    users[:, :, 3] = rng.uniform(4.0, 18.0, n_n)[None, :]
+    users[:, :, 4] = 2.0
+    units[1, 40:] = np.nan
+    gaps = np.empty((n_c, n_t, 4))
+    nearest = np.empty((n_c, n_t, 4), dtype=np.int64)
+    min_gaps_batch_kernel(units, users, gaps, nearest)
+    assert np.any(gaps < 0.0) and np.any(gaps > 20.0)
+    for c in range(n_c):
+        steps = slice(0, 40) if c == 1 else slice(None)
+        every = pairwise_gaps(units[c, steps], users[steps])
+        np.testing.assert_array_equal(gaps[c, steps], every.min(axis=2))
+        np.testing.assert_array_equal(nearest[c, steps], every.argmin(axis=2))
+    assert np.all(np.isinf(gaps[1, 40:])) and np.all(nearest[1, 40:] == -1)

@@ -123,3 +123,58 @@ def test_compiled_stretch_equals_the_numpy_formula():
         corners_of_boxes(got)[..., [0, 3], :], corners_of_boxes(boxes)[..., [0, 3], :], atol=1e-9
     )
     assert stretch(np.zeros((5, 0, 5)), np.zeros((5, 0)), np.zeros(0)).shape == (5, 0, 5)
+
+
+def test_cost_terms_equal_the_numpy_formulas_and_propagate_nan():
+    """The arbiter's terms from one compiled pass equal their numpy definitions to 1e-12
+    (relative): trapezoid distance, rms of the second difference of the speed, peak ``|a_y|``,
+    least gap, any negative margin; a NaN (diverged candidate) propagates as in numpy."""
+    from roadtrain.tsp.kernels import cost_terms
+
+    rng = np.random.default_rng(5)
+    n_c, n_t, n_u, n_k, dt = 6, 201, 4, 8, 0.05
+    speed = 22.0 + np.cumsum(rng.normal(0, 0.05, (n_c, n_t)), axis=1)
+    ay = rng.normal(0, 1.0, (n_c, n_t, n_u))
+    values = rng.normal(3.0, 1.0, (n_c, n_k, n_t))
+    gaps = rng.uniform(-1.0, 50.0, (n_c, n_t, n_u))
+    speed[4, 50:] = np.nan
+    ay[4, 50:] = np.nan
+    gaps[4, 50:] = np.nan
+    values[4, :, 50:] = np.nan
+    out, bad = np.empty((n_c, 4)), np.empty(n_c, dtype=np.bool_)
+    cost_terms(speed, ay, values, gaps, dt, out, bad)
+    acc = np.diff(speed, axis=1) / dt
+    jerk = np.diff(acc, axis=1) / dt
+    want = np.column_stack([
+        np.sum(0.5 * (speed[:, 1:] + speed[:, :-1]), axis=1) * dt,
+        np.sqrt(np.mean(jerk**2, axis=1)),
+        np.abs(ay).max(axis=(1, 2)),
+        gaps.min(axis=(1, 2)),
+    ])  # fmt: skip
+    np.testing.assert_allclose(out, want, rtol=1e-12, atol=0.0)
+    assert np.all(np.isnan(out[4]))
+    np.testing.assert_array_equal(bad, np.any(values < 0.0, axis=(1, 2)))
+    values[2] = np.abs(values[2])
+    values[4] = np.abs(values[4])
+    cost_terms(speed, ay, values, gaps, dt, out, bad)
+    np.testing.assert_array_equal(bad, np.any(values < 0.0, axis=(1, 2)))
+    assert not bad[2] and not bad[4]
+
+
+def test_forecast_leads_equal_checked_lead_objects():
+    """The forecast's lead objects (built after one check of all values) equal lead objects
+    built one by one with their checks; a bad value is still named."""
+    from roadtrain.driver import LeadObject
+    from roadtrain.errors import RoadtrainValidationError
+    from roadtrain.tsp.traffic_forecast import _leads
+
+    got = _leads([10.0, 35.5], [20.0, 0.0], [-1.0, 0.5], [-1, 0])
+    assert got == (
+        LeadObject(position=10.0, speed=20.0, acceleration=-1.0, lane_id=-1),
+        LeadObject(position=35.5, speed=0.0, acceleration=0.5, lane_id=0),
+    )
+    assert got[0].at(np.array([1.0]))[0][0] == pytest.approx(29.5)
+    with pytest.raises(RoadtrainValidationError, match="acceleration"):
+        _leads([10.0], [20.0], [float("nan")], [-1])
+    with pytest.raises(RoadtrainValidationError, match="speed"):
+        _leads([10.0], [-1.0], [0.0], [-1])
