@@ -50,6 +50,8 @@ __all__ = [
     "box_gap_kernel",
     "boxes_overlap_kernel",
     "min_gaps_kernel",
+    "min_gaps_batch_kernel",
+    "min_gaps_batch_kernel_parallel",
     "pairwise_gaps_kernel",
 ]
 
@@ -370,92 +372,109 @@ def min_gaps_batch_kernel(
     left get the exact separating-axis gap. The result equals the least gap of
     every pair (:func:`pairwise_gaps_kernel`) exactly, ties to the lowest user index.
     """
-    c_n, t_n, u_n, n_n = units.shape[0], units.shape[1], units.shape[2], users.shape[1]
-    oc = np.empty((t_n, n_n))
-    os_ = np.empty((t_n, n_n))
-    orad = np.empty((t_n, n_n))
-    for t in range(t_n):
-        for j in range(n_n):
-            h = users[t, j, 2]
-            oc[t, j] = math.cos(h)
-            os_[t, j] = math.sin(h)
-            orad[t, j] = 0.5 * math.sqrt(users[t, j, 3] ** 2 + users[t, j, 4] ** 2)
-    previous = np.empty(u_n, dtype=np.int64)
+    c_n = units.shape[0]
+    oc, os_, orad = _trig(users)
+    for c in range(c_n):
+        _min_gaps_of(c, units, users, oc, os_, orad, gaps, nearest)
+
+
+@numba.njit(cache=True, parallel=True)
+def min_gaps_batch_kernel_parallel(
+    units: FloatArray, users: FloatArray, gaps: FloatArray, nearest: IntArray
+) -> None:
+    """:func:`min_gaps_batch_kernel` with the vehicles on numba's threads (the same numbers)."""
+    oc, os_, orad = _trig(users)
+    for c in numba.prange(units.shape[0]):
+        _min_gaps_of(c, units, users, oc, os_, orad, gaps, nearest)
+
+
+@numba.njit(cache=True)
+def _min_gaps_of(
+    c: int,
+    units: FloatArray,
+    users: FloatArray,
+    oc: FloatArray,
+    os_: FloatArray,
+    orad: FloatArray,
+    gaps: FloatArray,
+    nearest: IntArray,
+) -> None:
+    """:func:`min_gaps_batch_kernel` of vehicle ``c`` (users' cos, sin and radii given)."""
+    t_n, u_n, n_n = units.shape[1], units.shape[2], users.shape[1]
+    previous = np.full(u_n, -1, dtype=np.int64)
     seed = np.empty(u_n)
     near = np.empty(n_n, dtype=np.int64)
-    for c in range(c_n):
-        previous[:] = -1
-        for t in range(t_n):
-            # each unit's gap to its nearest user of the last step bounds its least gap from
-            # above; with B the largest of those, a user whose distance to the circle around
-            # the whole vehicle exceeds B can be no unit's nearest: one test per user and step
-            lo_x = lo_y = np.inf
-            hi_x = hi_y = -np.inf
-            bound = -np.inf
-            for u in range(u_n):
-                lo_x = min(lo_x, units[c, t, u, 0])
-                hi_x = max(hi_x, units[c, t, u, 0])
-                lo_y = min(lo_y, units[c, t, u, 1])
-                hi_y = max(hi_y, units[c, t, u, 1])
-                j = previous[u]
-                if j < 0:
-                    seed[u] = np.inf
-                else:
-                    seed[u] = _gap_cs(
-                        units[c, t, u, 0], units[c, t, u, 1], math.cos(units[c, t, u, 2]),
-                        math.sin(units[c, t, u, 2]), 0.5 * units[c, t, u, 3],
-                        0.5 * units[c, t, u, 4], users[t, j, 0], users[t, j, 1], oc[t, j],
-                        os_[t, j], 0.5 * users[t, j, 3], 0.5 * users[t, j, 4],
-                    )  # fmt: skip
-                    if seed[u] != seed[u]:
-                        seed[u] = np.inf  # NaN boxes (a diverged candidate): no gap, as below
-                bound = max(bound, seed[u])
-            vx = 0.5 * (lo_x + hi_x)
-            vy = 0.5 * (lo_y + hi_y)
-            v_rad = 0.0
-            for u in range(u_n):
-                hl = 0.5 * units[c, t, u, 3]
-                hw = 0.5 * units[c, t, u, 4]
-                du = math.sqrt((units[c, t, u, 0] - vx) ** 2 + (units[c, t, u, 1] - vy) ** 2)
-                v_rad = max(v_rad, du + math.sqrt(hl * hl + hw * hw))
-            n_near = 0
-            for j in range(n_n):
-                dx = users[t, j, 0] - vx
-                dy = users[t, j, 1] - vy
-                reach = v_rad + orad[t, j] + max(bound, 0.0)
-                if dx * dx + dy * dy <= reach * reach or not math.isfinite(bound):
-                    near[n_near] = j
-                    n_near += 1
-            for u in range(u_n):
-                ax = units[c, t, u, 0]
-                ay = units[c, t, u, 1]
-                hla = 0.5 * units[c, t, u, 3]
-                hwa = 0.5 * units[c, t, u, 4]
-                rad = math.sqrt(hla * hla + hwa * hwa)
-                ca = math.cos(units[c, t, u, 2])
-                sa = math.sin(units[c, t, u, 2])
-                first = previous[u]
-                best = seed[u]
-                arg = first if best < np.inf else -1
-                for k in range(n_near):
-                    j = near[k]
-                    if j == first:
-                        continue
-                    dx = users[t, j, 0] - ax
-                    dy = users[t, j, 1] - ay
-                    reach = rad + orad[t, j] + max(best, 0.0)
-                    if dx * dx + dy * dy > reach * reach:
-                        continue
-                    g = _gap_cs_above(ax, ay, ca, sa, hla, hwa, users[t, j, 0],
-                                      users[t, j, 1], oc[t, j], os_[t, j],
-                                      0.5 * users[t, j, 3], 0.5 * users[t, j, 4],
-                                      best)  # fmt: skip
-                    if g < best or (g == best and j < arg):
-                        best = g
-                        arg = j
-                gaps[c, t, u] = best
-                nearest[c, t, u] = arg
-                previous[u] = arg
+    for t in range(t_n):
+        # each unit's gap to its nearest user of the last step bounds its least gap from
+        # above; with B the largest of those, a user whose distance to the circle around
+        # the whole vehicle exceeds B can be no unit's nearest: one test per user and step
+        lo_x = lo_y = np.inf
+        hi_x = hi_y = -np.inf
+        bound = -np.inf
+        for u in range(u_n):
+            lo_x = min(lo_x, units[c, t, u, 0])
+            hi_x = max(hi_x, units[c, t, u, 0])
+            lo_y = min(lo_y, units[c, t, u, 1])
+            hi_y = max(hi_y, units[c, t, u, 1])
+            j = previous[u]
+            if j < 0:
+                seed[u] = np.inf
+            else:
+                seed[u] = _gap_cs(
+                    units[c, t, u, 0], units[c, t, u, 1], math.cos(units[c, t, u, 2]),
+                    math.sin(units[c, t, u, 2]), 0.5 * units[c, t, u, 3],
+                    0.5 * units[c, t, u, 4], users[t, j, 0], users[t, j, 1], oc[t, j],
+                    os_[t, j], 0.5 * users[t, j, 3], 0.5 * users[t, j, 4],
+                )  # fmt: skip
+                if seed[u] != seed[u]:
+                    seed[u] = np.inf  # NaN boxes (a diverged candidate): no gap, as below
+            bound = max(bound, seed[u])
+        vx = 0.5 * (lo_x + hi_x)
+        vy = 0.5 * (lo_y + hi_y)
+        v_rad = 0.0
+        for u in range(u_n):
+            hl = 0.5 * units[c, t, u, 3]
+            hw = 0.5 * units[c, t, u, 4]
+            du = math.sqrt((units[c, t, u, 0] - vx) ** 2 + (units[c, t, u, 1] - vy) ** 2)
+            v_rad = max(v_rad, du + math.sqrt(hl * hl + hw * hw))
+        n_near = 0
+        for j in range(n_n):
+            dx = users[t, j, 0] - vx
+            dy = users[t, j, 1] - vy
+            reach = v_rad + orad[t, j] + max(bound, 0.0)
+            if dx * dx + dy * dy <= reach * reach or not math.isfinite(bound):
+                near[n_near] = j
+                n_near += 1
+        for u in range(u_n):
+            ax = units[c, t, u, 0]
+            ay = units[c, t, u, 1]
+            hla = 0.5 * units[c, t, u, 3]
+            hwa = 0.5 * units[c, t, u, 4]
+            rad = math.sqrt(hla * hla + hwa * hwa)
+            ca = math.cos(units[c, t, u, 2])
+            sa = math.sin(units[c, t, u, 2])
+            first = previous[u]
+            best = seed[u]
+            arg = first if best < np.inf else -1
+            for k in range(n_near):
+                j = near[k]
+                if j == first:
+                    continue
+                dx = users[t, j, 0] - ax
+                dy = users[t, j, 1] - ay
+                reach = rad + orad[t, j] + max(best, 0.0)
+                if dx * dx + dy * dy > reach * reach:
+                    continue
+                g = _gap_cs_above(ax, ay, ca, sa, hla, hwa, users[t, j, 0],
+                                  users[t, j, 1], oc[t, j], os_[t, j],
+                                  0.5 * users[t, j, 3], 0.5 * users[t, j, 4],
+                                  best)  # fmt: skip
+                if g < best or (g == best and j < arg):
+                    best = g
+                    arg = j
+            gaps[c, t, u] = best
+            nearest[c, t, u] = arg
+            previous[u] = arg
 
 
 @numba.njit(cache=True)

@@ -26,7 +26,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-from roadtrain.geometry import min_gaps_batch_kernel
+from roadtrain.geometry import min_gaps_batch_kernel, min_gaps_batch_kernel_parallel
 from roadtrain.tsp.kernels import fill_margins
 
 __all__ = ["CONSTRAINTS", "Margins", "check"]
@@ -93,6 +93,7 @@ def check(
     friction: float,
     imposed_braking: FloatArray | None = None,
     comfortable_deceleration: float = 2.0,
+    parallel: bool = False,
 ) -> Margins:
     """Margins of every candidate at every step (shapes: ``C`` candidates, ``T`` steps).
 
@@ -111,6 +112,8 @@ def check(
     imposed_braking
         Hardest deceleration each candidate imposes on another road user at each step
         ``(C, T)`` [m/s^2] (none: 0), against ``comfortable_deceleration`` [m/s^2].
+    parallel
+        Gaps of the candidates on numba's threads (the same numbers).
     """
     n_c, n_t, n_u = unit_boxes.shape[:3]
     values = np.empty((n_c, len(CONSTRAINTS), n_t))
@@ -129,7 +132,8 @@ def check(
     elif users.shape[1] > 0:
         # every candidate in one compiled call (broad phase, then the exact gap; a diverged
         # candidate's NaN boxes give +inf here and are flagged by the kernel status)
-        min_gaps_batch_kernel(units, np.ascontiguousarray(users, dtype=float), gaps, nearest)
+        kernel = min_gaps_batch_kernel_parallel if parallel else min_gaps_batch_kernel
+        kernel(units, np.ascontiguousarray(users, dtype=float), gaps, nearest)
     limits = np.array(
         [lateral_limit, gap_margin, edge_margin, max_steer, max_steer_rate, friction, dt]
     )

@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import math
 
+import numba
 import numpy as np
 
 from roadtrain.driver.kernel import (
@@ -30,7 +31,14 @@ from roadtrain.driver.kernel import (
 )
 from roadtrain.jit import njit
 
-__all__ = ["road_margins", "fill_margins", "unit_frenet", "stretch_boxes", "cost_terms"]
+__all__ = [
+    "road_margins",
+    "road_margins_parallel",
+    "fill_margins",
+    "unit_frenet",
+    "stretch_boxes",
+    "cost_terms",
+]
 
 
 @njit
@@ -101,11 +109,33 @@ def road_margins(  # type: ignore[no-untyped-def]
     axle ``d_c + a_k sin +- t_k |cos|``; the margins are those of every corner and axle end
     (equal to checking each point, to round-off).
     """
-    n_c, n_t, n_u = poses.shape[0], poses.shape[1], poses.shape[2]
+    first, ax_off, ax_half = _axles_by_unit(box_geo, axle_geo)
+    for c in range(poses.shape[0]):
+        _road_margins_of(
+            c, params, poses, box_geo, first, ax_off, ax_half, target_final, boxes, road,
+            corridor,
+        )  # fmt: skip
+
+
+@njit(parallel=True)
+def road_margins_parallel(  # type: ignore[no-untyped-def]
+    params, poses, box_geo, axle_geo, target_final, boxes, road, corridor
+):
+    """:func:`road_margins` with the candidates on numba's threads (the same numbers)."""
+    first, ax_off, ax_half = _axles_by_unit(box_geo, axle_geo)
+    for c in numba.prange(poses.shape[0]):
+        _road_margins_of(
+            c, params, poses, box_geo, first, ax_off, ax_half, target_final, boxes, road,
+            corridor,
+        )  # fmt: skip
+
+
+@njit
+def _axles_by_unit(box_geo, axle_geo):  # type: ignore[no-untyped-def]
+    """The axles of unit ``u`` at ``first[u] : first[u + 1]``: their offsets ahead of the box
+    centre and half tracks [m]."""
+    n_u = box_geo.shape[0]
     n_a = axle_geo.shape[0]
-    nl = int(params[P_NL])
-    guess = np.zeros(n_u, dtype=np.int64)
-    # per unit: half sizes, and its axles' offsets from the box centre and half tracks
     first = np.zeros(n_u + 1, dtype=np.int64)
     for k in range(n_a):
         first[int(axle_geo[k, 0]) + 1] += 1
@@ -119,73 +149,81 @@ def road_margins(  # type: ignore[no-untyped-def]
         ax_off[fill[u]] = axle_geo[k, 1] - box_geo[u, 0]
         ax_half[fill[u]] = axle_geo[k, 2]
         fill[u] += 1
-    for c in range(n_c):
-        lo = nl
-        hi = -1
-        for t in range(n_t):
-            m_road = math.inf
-            d_min = math.inf
-            d_max = -math.inf
-            s_ref = 0.0
-            for u in range(n_u):
-                psi = poses[c, t, u, 2]
-                cp = math.cos(psi)
-                sp = math.sin(psi)
-                cx = poses[c, t, u, 0] + box_geo[u, 0] * cp
-                cy = poses[c, t, u, 1] + box_geo[u, 0] * sp
-                boxes[c, t, u, 0] = cx
-                boxes[c, t, u, 1] = cy
-                boxes[c, t, u, 2] = psi
-                boxes[c, t, u, 3] = box_geo[u, 1]
-                boxes[c, t, u, 4] = box_geo[u, 2]
-                if t == 0:
-                    guess[u] = _global_index(params, cx, cy)
-                s, d, idx = _localise(params, cx, cy, guess[u])
-                guess[u] = idx
-                if u == 0:
-                    s_ref = s
-                i, w = _sample_at(params, s)
-                hr = _interp_at(params, C_H, i, w)
-                nx = -math.sin(hr)
-                ny = math.cos(hr)
-                # sin and cos of the heading relative to the road (projections on its normal)
-                sr = nx * cp + ny * sp
-                cr = ny * cp - nx * sp
-                acr = abs(cr)
-                reach = 0.5 * box_geo[u, 1] * abs(sr) + 0.5 * box_geo[u, 2] * acr
-                hi_u = reach
-                lo_u = -reach
-                for k in range(first[u], first[u + 1]):
-                    along = ax_off[k] * sr
-                    across = ax_half[k] * acr
-                    hi_u = max(hi_u, along + across)
-                    lo_u = min(lo_u, along - across)
-                # road edges: lane centres then widths, lanes right to left
-                right = _interp_at(params, C_LANES, i, w) - 0.5 * _interp_at(
-                    params, C_LANES + nl, i, w
-                )
-                left = _interp_at(params, C_LANES + nl - 1, i, w) + 0.5 * _interp_at(
-                    params, C_LANES + 2 * nl - 1, i, w
-                )
-                top = d + hi_u
-                bottom = d + lo_u
-                m_road = min(m_road, left - top, bottom - right)
-                d_min = min(d_min, bottom)
-                d_max = max(d_max, top)
-            road[c, t] = m_road
+    return first, ax_off, ax_half
+
+
+@njit
+def _road_margins_of(  # type: ignore[no-untyped-def]
+    c, params, poses, box_geo, first, ax_off, ax_half, target_final, boxes, road, corridor
+):
+    """:func:`road_margins` of candidate ``c``."""
+    n_t, n_u = poses.shape[1], poses.shape[2]
+    nl = int(params[P_NL])
+    guess = np.zeros(n_u, dtype=np.int64)
+    lo = nl
+    hi = -1
+    for t in range(n_t):
+        m_road = math.inf
+        d_min = math.inf
+        d_max = -math.inf
+        s_ref = 0.0
+        for u in range(n_u):
+            psi = poses[c, t, u, 2]
+            cp = math.cos(psi)
+            sp = math.sin(psi)
+            cx = poses[c, t, u, 0] + box_geo[u, 0] * cp
+            cy = poses[c, t, u, 1] + box_geo[u, 0] * sp
+            boxes[c, t, u, 0] = cx
+            boxes[c, t, u, 1] = cy
+            boxes[c, t, u, 2] = psi
+            boxes[c, t, u, 3] = box_geo[u, 1]
+            boxes[c, t, u, 4] = box_geo[u, 2]
             if t == 0:
-                lo = min(_lane_of(params, s_ref, d_min), int(target_final[c]))
-                hi = max(_lane_of(params, s_ref, d_max), int(target_final[c]))
-                lo = min(max(lo, 0), nl - 1)
-                hi = min(max(hi, 0), nl - 1)
-            i, w = _sample_at(params, s_ref)
-            e_right = _interp_at(params, C_LANES + lo, i, w) - 0.5 * _interp_at(
-                params, C_LANES + nl + lo, i, w
+                guess[u] = _global_index(params, cx, cy)
+            s, d, idx = _localise(params, cx, cy, guess[u])
+            guess[u] = idx
+            if u == 0:
+                s_ref = s
+            i, w = _sample_at(params, s)
+            hr = _interp_at(params, C_H, i, w)
+            nx = -math.sin(hr)
+            ny = math.cos(hr)
+            # sin and cos of the heading relative to the road (projections on its normal)
+            sr = nx * cp + ny * sp
+            cr = ny * cp - nx * sp
+            acr = abs(cr)
+            reach = 0.5 * box_geo[u, 1] * abs(sr) + 0.5 * box_geo[u, 2] * acr
+            hi_u = reach
+            lo_u = -reach
+            for k in range(first[u], first[u + 1]):
+                along = ax_off[k] * sr
+                across = ax_half[k] * acr
+                hi_u = max(hi_u, along + across)
+                lo_u = min(lo_u, along - across)
+            # road edges: lane centres then widths, lanes right to left
+            right = _interp_at(params, C_LANES, i, w) - 0.5 * _interp_at(params, C_LANES + nl, i, w)
+            left = _interp_at(params, C_LANES + nl - 1, i, w) + 0.5 * _interp_at(
+                params, C_LANES + 2 * nl - 1, i, w
             )
-            e_left = _interp_at(params, C_LANES + hi, i, w) + 0.5 * _interp_at(
-                params, C_LANES + nl + hi, i, w
-            )
-            corridor[c, t] = min(e_left - d_max, d_min - e_right)
+            top = d + hi_u
+            bottom = d + lo_u
+            m_road = min(m_road, left - top, bottom - right)
+            d_min = min(d_min, bottom)
+            d_max = max(d_max, top)
+        road[c, t] = m_road
+        if t == 0:
+            lo = min(_lane_of(params, s_ref, d_min), int(target_final[c]))
+            hi = max(_lane_of(params, s_ref, d_max), int(target_final[c]))
+            lo = min(max(lo, 0), nl - 1)
+            hi = min(max(hi, 0), nl - 1)
+        i, w = _sample_at(params, s_ref)
+        e_right = _interp_at(params, C_LANES + lo, i, w) - 0.5 * _interp_at(
+            params, C_LANES + nl + lo, i, w
+        )
+        e_left = _interp_at(params, C_LANES + hi, i, w) + 0.5 * _interp_at(
+            params, C_LANES + nl + hi, i, w
+        )
+        corridor[c, t] = min(e_left - d_max, d_min - e_right)
 
 
 @njit
@@ -215,7 +253,9 @@ def fill_margins(  # type: ignore[no-untyped-def]
             use = -math.inf
             for a in range(n_a):
                 fz = max(axles_out[c, t, a, 3], 1.0)
-                use = max(use, math.hypot(axles_out[c, t, a, 1], axles_out[c, t, a, 2]) / (mu * fz))
+                fx = axles_out[c, t, a, 1]
+                fy = axles_out[c, t, a, 2]
+                use = max(use, math.sqrt(fx * fx + fy * fy) / (mu * fz))
             if n_t > 1:
                 k = t if t > 0 else 1
                 rate = (steer[c, k] - steer[c, k - 1]) / dt

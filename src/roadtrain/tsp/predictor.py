@@ -35,7 +35,7 @@ from roadtrain.tsp.arbiter import Choice, choose
 from roadtrain.tsp.candidates import Candidate, Manoeuvre, candidate_rows, rebase_state
 from roadtrain.tsp.config import TrafficModel, TSPConfig, lateral_limit
 from roadtrain.tsp.constraints import CONSTRAINTS, Margins, check
-from roadtrain.tsp.kernels import cost_terms, road_margins, unit_frenet
+from roadtrain.tsp.kernels import cost_terms, road_margins, road_margins_parallel, unit_frenet
 from roadtrain.tsp.traffic_forecast import UserForecast, conditioned_forecast, stretch
 
 __all__ = ["TrafficSituationPredictor", "CycleResult", "Situation", "vehicle_geometry"]
@@ -337,7 +337,7 @@ class TrafficSituationPredictor:
         boxes = np.empty((n, n_t, self.box_geo.shape[0], 5))
         road = np.empty((n, n_t))
         corridor = np.empty((n, n_t))
-        road_margins(
+        (road_margins_parallel if cfg.parallel else road_margins)(
             base,
             np.ascontiguousarray(poses),
             self.box_geo,
@@ -389,6 +389,7 @@ class TrafficSituationPredictor:
             friction=cfg.friction,
             imposed_braking=imposed,
             comfortable_deceleration=cfg.comfortable_deceleration,
+            parallel=cfg.parallel,
         )
         tuc = _time.perf_counter()
         # distance covered, rms jerk, peak |a_y|, least gap and any violation: one pass

@@ -178,3 +178,42 @@ def test_forecast_leads_equal_checked_lead_objects():
         _leads([10.0], [20.0], [float("nan")], [-1])
     with pytest.raises(RoadtrainValidationError, match="speed"):
         _leads([10.0], [-1.0], [0.0], [-1])
+
+
+def test_threaded_constraint_kernels_equal_the_serial_ones_bit_for_bit(a_double, highway_3):
+    """``TSPConfig.parallel`` runs the road margins and the gaps on threads: same numbers."""
+    from roadtrain.geometry import min_gaps_batch_kernel, min_gaps_batch_kernel_parallel
+    from roadtrain.tsp.kernels import road_margins_parallel
+
+    rng = np.random.default_rng(2)
+    tsp = TrafficSituationPredictor(a_double, highway_3)
+    params = tsp.driver_row(highway_3, -2, ())
+    box_geo, axle_geo = vehicle_geometry(a_double.combination)
+    n_c, n_t, n_u = 6, 50, box_geo.shape[0]
+    poses = np.empty((n_c, n_t, n_u, 3))
+    poses[..., 0] = 300.0 + 1.1 * np.arange(n_t)[None, :, None] - 9.0 * np.arange(n_u)
+    poses[..., 1] = rng.uniform(-11.0, 0.5, (n_c, n_t, n_u))
+    poses[..., 2] = rng.normal(0.0, 0.1, (n_c, n_t, n_u))
+    target = np.array([0, 1, 2, 1, 1, 0], dtype=np.int64)
+    out = []
+    for kernel in (road_margins, road_margins_parallel):
+        arrays = (np.empty((n_c, n_t, n_u, 5)), np.empty((n_c, n_t)), np.empty((n_c, n_t)))
+        kernel(params, poses, box_geo, axle_geo, target, *arrays)
+        out.append(arrays)
+    for a, b in zip(*out, strict=True):
+        np.testing.assert_array_equal(a, b)
+    units = out[0][0]
+    users = np.zeros((n_t, 20, 5))
+    users[..., 0] = rng.uniform(250.0, 400.0, 20)[None, :] + np.arange(n_t)[:, None]
+    users[..., 1] = rng.choice([-1.75, -5.25, -8.75], 20)[None, :]
+    users[..., 3] = 4.5
+    users[..., 4] = 1.8
+    got = []
+    for kernel in (min_gaps_batch_kernel, min_gaps_batch_kernel_parallel):
+        gaps = np.empty((n_c, n_t, n_u))
+        nearest = np.empty((n_c, n_t, n_u), dtype=np.int64)
+        kernel(units, users, gaps, nearest)
+        got.append((gaps, nearest))
+    assert np.any(got[0][0] < 0.0)
+    np.testing.assert_array_equal(got[0][0], got[1][0])
+    np.testing.assert_array_equal(got[0][1], got[1][1])
