@@ -144,9 +144,10 @@ class TSPConfig:
         Hardest braking [m/s^2] a candidate may impose on another road user (conditioned IDM:
         deceleration beyond what the user would do without the subject).
     parallel
-        Run the candidates, their road margins and their gaps on numba's threads. Off by default: a cycle's few candidates run
-        faster in one compiled loop than with a thread launch per call, most of all on a busy
-        machine (``benchmarks/bench_tsp.py`` times both); worth it for many situations in one
+        Run the candidates, their road margins and their gaps on numba's threads. Off by
+        default: a cycle's few candidates run faster in one compiled loop than with a thread
+        launch per call on a busy machine (``benchmarks/bench_tsp.py`` times both); on an idle
+        one of 2+ cores the threads pay; always worth it for many situations in one
         :meth:`~roadtrain.tsp.TrafficSituationPredictor.predict_many` call.
     integrator
         Scheme of the candidates' integration (:class:`~roadtrain.sim.kernel.Integrator`).
