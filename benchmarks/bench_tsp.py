@@ -1,19 +1,20 @@
 """Benchmark: one traffic situation prediction cycle, and 64 situations in one batch (issue 14).
 
 One cycle: the A-double with the two-point driver, >= 6 candidates over a 10 s horizon at a
-0.05 s step, 20 surrounding road users predicted (constant acceleration, a box per unit), every
-unit's body against every user's box and every body corner and axle end against the lane and
-road edges at every step, then the choice. Prints the median and 99th percentile of the cycle,
-the share of each stage, and cycles per second for 64 independent situations in one batch.
+0.05 s step (Heun's rule, the default; RK4 timed beside it), 20 surrounding road users
+predicted (constant acceleration, a box per unit), every unit's body against every user's box
+and every body corner and axle end against the lane and road edges at every step, then the
+choice. Prints the median and 99th percentile of the cycle, the share of each stage, and cycles
+per second for 64 independent situations in one batch.
 
 Run::
 
     PYTHONPATH=src python benchmarks/bench_tsp.py [--repeats 50] [--peer-python PYTHON]
 
-The serial (default) and threaded candidate runs and the conditioned-IDM traffic model are
-timed interleaved in one process. The peer (CommonRoad reactive planner, ``commonroad_rp``, the
-``bench`` extra) is timed beside it when importable, or through ``--peer-python`` in an
-environment of its own (``bench_tsp_peer.py``).
+The serial (default) and threaded cycles, with Heun's rule (default) and RK4, and the
+conditioned-IDM traffic model are timed interleaved in one process. The peer (CommonRoad
+reactive planner, ``commonroad_rp``, the ``bench`` extra) is timed beside it when importable,
+or through ``--peer-python`` in an environment of its own (``bench_tsp_peer.py``).
 """
 
 from __future__ import annotations
@@ -28,6 +29,7 @@ from roadtrain.models import OneTrackModel
 from roadtrain.parameter_sets import load_combination
 from roadtrain.traffic import EmulatedTraffic, random_population
 from roadtrain.tsp import (
+    Integrator,
     Situation,
     TrafficModel,
     TrafficSituationPredictor,
@@ -69,7 +71,8 @@ def ebrake_vs_maintain(model, samples, *, repeats: int) -> None:  # type: ignore
         for _ in range(repeats):
             st = np.stack([d.initial_state()] * 6)
             t0 = time.perf_counter()
-            run_rows(model, rows, x0, st, duration=10.0, dt=0.05)
+            run_rows(model, rows, x0, st, duration=10.0, dt=0.05, parallel=False,
+                     integrator=TSPConfig().integrator)  # fmt: skip
             ts.append(time.perf_counter() - t0)
         out[mode.name] = float(np.median(ts))
     ratio = out["EMERGENCY_BRAKE"] / out["MAINTAIN_LANE"]
@@ -150,11 +153,23 @@ def main() -> None:
         model, samples, config=TSPConfig(traffic=TrafficModel.CONDITIONED_IDM)
     )
     threaded = TrafficSituationPredictor(model, samples, config=TSPConfig(parallel=True))
+    rk4 = TrafficSituationPredictor(
+        model, samples, config=TSPConfig(integrator=Integrator.RK4)
+    )  # fmt: skip
+    rk4_threaded = TrafficSituationPredictor(
+        model, samples, config=TSPConfig(integrator=Integrator.RK4, parallel=True)
+    )  # fmt: skip
     x, state, users, snap, traffic = situation(1, model, samples, road, predictor)
-    for p in (predictor, conditioned, threaded):
+    runs = {
+        "serial": predictor,
+        "threaded": threaded,
+        "conditioned IDM": conditioned,
+        "serial, RK4": rk4,
+        "threaded, RK4": rk4_threaded,
+    }
+    for p in runs.values():
         p.predict(x, state, users)  # compile
-    # interleaved: serial, threaded and conditioned cycles alternate in blocks of 5
-    runs = {"serial": predictor, "threaded": threaded, "conditioned IDM": conditioned}
+    # interleaved: the variants' cycles alternate in blocks of 5 (default scheme: Heun's)
     got: dict[str, tuple[list, dict]] = {k: ([], {}) for k in runs}
     result = None
     for _ in range(max(1, args.repeats // 5)):
