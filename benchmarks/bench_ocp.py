@@ -1,19 +1,21 @@
-"""Optimal-control timings (issue 12).
+"""Optimal-control timings (issue 12): the SX interpreter beside the compiled stage functions.
 
+0. Compilation of the stage functions (``roadtrain.ocp.compiled``: one stage's eval,
+   gradient, Jacobian and Gauss-Newton block and the terminal stage, generated as C, ``-O1``,
+   up to two compiler processes): cold (a fresh cache directory) and warm (loaded from the disk
+   cache), for the MPC grid (1 RK4 step per interval) and the cornering grid (2 steps).
 1. Min-jerk cornering of the A-double (``a_double_6x4``) over the 300 m thesis fig. 5.2 curve
    (straight, clothoid, R 150 m arc to the left, clothoid, straight), entry and least mean
-   speed 60 km/h, IPOPT with the exact Hessian: median solve time of ``--repeats`` solves and
-   the iterations, for the structured stage-wise derivatives (``roadtrain.ocp.structured``:
-   one SX stage function of ``[z_k, w_k, z_k+1]``, its gradient, Jacobian and Hessian mapped
-   over the intervals and scattered into IPOPT's sparse patterns) and, with ``--automatic``,
-   for CasADi's automatic derivatives of the whole MX graph. Grids: ``--grids`` as
-   ``intervals/substeps`` (RK4 steps per interval); each grid's solution is re-simulated open
-   loop in the compiled kernel and its largest lane and constraint errors printed, so a coarser
-   grid is only quoted with its accuracy.
+   speed 60 km/h: median solve time of ``--repeats`` solves and the iterations for the SX stage
+   functions with the exact Hessian and the compiled stages with the Gauss-Newton Hessian
+   (and, with ``--exact-compiled``, the compiled first derivatives with the SX exact Hessian),
+   interleaved. Grids: ``--grids`` as ``intervals/substeps``; each solution is re-simulated
+   open loop in the compiled kernel and its lane offset error printed.
 2. One MPC step (horizon 6 s at 70 km/h, ``--mpc-intervals`` intervals of ``--mpc-substeps``
-   RK4 steps) on county road seed 0, closed loop for ``--steps`` steps: the IPOPT step
-   warm-started from the shifted plan (exact and Gauss-Newton Hessian) and the real-time
-   iteration (one Gauss-Newton QP, OSQP) - median and 99th percentile.
+   RK4 steps) on county road seed 0, closed loop for ``--steps`` steps: IPOPT warm-started
+   (primal and multipliers) with the SX exact Hessian, the SX and the compiled Gauss-Newton
+   Hessian, and the real-time iteration (one Gauss-Newton QP, OSQP) on SX and compiled
+   stages - median and 99th percentile, the alternatives interleaved (``--rounds`` rounds).
 
 Wall and CPU (process) time are both printed: the machine is shared, CPU time is the steadier.
 
@@ -25,92 +27,162 @@ Run::
 from __future__ import annotations
 
 import argparse
+import os
+import tempfile
 import time
 
 import numpy as np
 
 from roadtrain.models import OneTrackModel
 from roadtrain.ocp import CorneringOptions, CorneringProblem, Hessian, Objective, thesis_curve
+from roadtrain.ocp import compiled as compiled_stage
+from roadtrain.ocp.cornering import N_WEIGHTS
 from roadtrain.ocp.mpc import MpcSettings, MpcSolver, MpcTrajectoryGenerator
 from roadtrain.ocp.resimulate import resimulate
+from roadtrain.ocp.structured import StageFunctions
 from roadtrain.parameter_sets import load_combination
 from roadtrain.road import county_road
 
+MODEL = "a_double_6x4"
 
-def cornering(intervals: int, substeps: int, structured: bool, repeats: int) -> None:
-    model = OneTrackModel(load_combination("a_double_6x4"))
+
+def compile_times(substeps: int) -> None:
+    """Cold compilation in a fresh cache directory, then the warm load from it."""
+    model = OneTrackModel(load_combination(MODEL))
+    options = CorneringOptions(length=40.0, intervals=4, substeps=substeps)
+    pb = CorneringProblem(model, thesis_curve(), options)
+    saved = os.environ.get("ROADTRAIN_CACHE_DIR")
+    with tempfile.TemporaryDirectory() as directory:
+        os.environ["ROADTRAIN_CACHE_DIR"] = directory
+        try:
+            figures = []
+            for _ in range(2):
+                compiled_stage._LOADED.clear()
+                started = time.perf_counter()
+                StageFunctions(pb.spatial, substeps, pb.scale_z, pb.scale_w, N_WEIGHTS, True)
+                total = time.perf_counter() - started
+                figures.append((total, compiled_stage.last_report()))
+        finally:
+            if saved is None:
+                os.environ.pop("ROADTRAIN_CACHE_DIR", None)
+            else:
+                os.environ["ROADTRAIN_CACHE_DIR"] = saved
+    (cold, rep_cold), (warm, rep_warm) = figures
+    assert rep_cold is not None and rep_warm is not None
+    print(
+        f"stage functions, {substeps} RK4 step(s) per interval ({' '.join(rep_cold.flags[:1])}):"
+        f" cold {cold:.1f} s (compilation {rep_cold.compile_time:.1f} s wall,"
+        f" {rep_cold.compiled} functions, {rep_cold.fallback} left in SX);"
+        f" warm {warm:.2f} s (load {rep_warm.load_time:.2f} s, {rep_warm.loaded} loaded)",
+        flush=True,
+    )
+
+
+def cornering(intervals: int, substeps: int, repeats: int, exact_compiled: bool) -> None:
+    model = OneTrackModel(load_combination(MODEL))
     options = CorneringOptions(
         entry_speed=16.67, min_mean_speed=16.67, intervals=intervals, substeps=substeps
     )
-    started = time.perf_counter()
-    problem = CorneringProblem(model, thesis_curve(), options, structured=structured)
-    build = time.perf_counter() - started
-    walls, cpus = [], []
+    variants = [("SX, exact Hessian", False, Hessian.EXACT)]
+    variants.append(("compiled, Gauss-Newton Hessian", True, Hessian.GAUSS_NEWTON))
+    if exact_compiled:
+        variants.append(("compiled first derivatives, SX exact Hessian", True, Hessian.EXACT))
+    problems = []
+    for label, comp, hess in variants:
+        started = time.perf_counter()
+        pb = CorneringProblem(model, thesis_curve(), options, hessian=hess, compiled=comp)
+        problems.append((label, pb, time.perf_counter() - started))
+    walls: dict[str, list[float]] = {label: [] for label, _, _ in problems}
+    cpus: dict[str, list[float]] = {label: [] for label, _, _ in problems}
+    sols = {}
     for _ in range(repeats):
-        c0 = time.process_time()
-        sol = problem.solve(Objective.MIN_JERK)
-        cpus.append(time.process_time() - c0)
-        walls.append(sol.stats.solve_time)
-    st = sol.stats
-    check = resimulate(problem, sol)
-    kind = "structured" if structured else "automatic (MX)"
-    print(
-        f"min-jerk cornering 300 m, {intervals} intervals x {substeps} RK4 steps, {kind}:"
-        f" build {build:.1f} s, solve median {np.median(walls):.2f} s wall,"
-        f" {np.median(cpus):.2f} s CPU ({repeats} solves), {st.iterations} iterations,"
-        f" {st.status}, {problem.nx} variables; re-simulated: offset error"
-        f" {check.offset_error:.3f} m",
-        flush=True,
-    )
+        for label, pb, _ in problems:
+            c0 = time.process_time()
+            sol = pb.solve(Objective.MIN_JERK)
+            cpus[label].append(time.process_time() - c0)
+            walls[label].append(sol.stats.solve_time)
+            sols[label] = sol
+    for label, pb, build in problems:
+        sol = sols[label]
+        check = resimulate(pb, sol)
+        print(
+            f"min-jerk cornering 300 m, {intervals} x {substeps} RK4, {label}: build {build:.1f} s,"
+            f" solve median {np.median(walls[label]):.2f} s wall,"
+            f" {np.median(cpus[label]):.2f} s CPU ({repeats} solves), {sol.stats.iterations}"
+            f" iterations, {sol.stats.status}, objective {sol.stats.objective:.6g},"
+            f" {pb.nx} variables; re-simulated offset error {check.offset_error:.4f} m",
+            flush=True,
+        )
 
 
-def mpc_steps(
-    intervals: int, substeps: int, steps: int, solver: MpcSolver, hessian: Hessian
-) -> None:
-    model = OneTrackModel(load_combination("a_double_6x4"))
-    settings = MpcSettings(
-        cruise_speed=19.44,
-        intervals=intervals,
-        substeps=substeps,
-        step=0.5,
-        solver=solver,
-        hessian=hessian,
-    )
-    gen = MpcTrajectoryGenerator(model, county_road(0), settings)
-    length = steps * settings.step * settings.cruise_speed
-    run = gen.run(start=20.0, length=length)
-    warm, cpu = run.solve_times[1:], run.cpu_times[1:]
-    print(
-        f"MPC step ({solver.value}, {hessian.value} Hessian), horizon"
-        f" {settings.horizon_time:g} s, {intervals} intervals x {substeps} RK4 steps:"
-        f" median {1e3 * np.median(warm):.1f} ms wall / {1e3 * np.median(cpu):.1f} ms CPU,"
-        f" p99 {1e3 * np.percentile(warm, 99):.1f} ms wall / {1e3 * np.percentile(cpu, 99):.1f}"
-        f" ms CPU over {len(warm)} steps, median iterations"
-        f" {np.median(run.iterations[1:]):.0f}, failures {run.failures}",
-        flush=True,
-    )
+MPC_VARIANTS = (
+    ("IPOPT, SX, exact Hessian", MpcSolver.IPOPT, Hessian.EXACT, False),
+    ("IPOPT, SX, Gauss-Newton", MpcSolver.IPOPT, Hessian.GAUSS_NEWTON, False),
+    ("IPOPT, compiled, Gauss-Newton", MpcSolver.IPOPT, Hessian.GAUSS_NEWTON, True),
+    ("RTI, SX", MpcSolver.RTI, Hessian.EXACT, False),
+    ("RTI, compiled", MpcSolver.RTI, Hessian.EXACT, True),
+)
+
+
+def mpc_steps(intervals: int, substeps: int, steps: int, rounds: int) -> None:
+    model = OneTrackModel(load_combination(MODEL))
+    generators = []
+    for label, solver, hessian, comp in MPC_VARIANTS:
+        settings = MpcSettings(
+            cruise_speed=19.44,
+            intervals=intervals,
+            substeps=substeps,
+            step=0.5,
+            solver=solver,
+            hessian=hessian,
+            compiled=comp,
+        )
+        generators.append(
+            (label, settings, MpcTrajectoryGenerator(model, county_road(0), settings))
+        )
+    walls: dict[str, list[float]] = {label: [] for label, _, _ in generators}
+    cpus: dict[str, list[float]] = {label: [] for label, _, _ in generators}
+    iters: dict[str, list[int]] = {label: [] for label, _, _ in generators}
+    failures = dict.fromkeys(walls, 0)
+    for _ in range(rounds):
+        for label, settings, gen in generators:
+            run = gen.run(start=20.0, length=steps * settings.step * settings.cruise_speed)
+            walls[label] += list(run.solve_times[1:])
+            cpus[label] += list(run.cpu_times[1:])
+            iters[label] += list(run.iterations[1:])
+            failures[label] += run.failures
+    for label, settings, _ in generators:
+        w, c = np.array(walls[label]), np.array(cpus[label])
+        print(
+            f"MPC step, {label}, horizon {settings.horizon_time:g} s, {intervals} x {substeps}"
+            f" RK4: median {1e3 * np.median(w):.1f} ms wall / {1e3 * np.median(c):.1f} ms CPU,"
+            f" p99 {1e3 * np.percentile(w, 99):.1f} ms wall / {1e3 * np.percentile(c, 99):.1f}"
+            f" ms CPU over {len(w)} steps, median iterations {np.median(iters[label]):.0f},"
+            f" failures {failures[label]}",
+            flush=True,
+        )
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__)
-    parser.add_argument("--grids", nargs="+", default=["60/2", "40/1"])
+    parser.add_argument("--grids", nargs="+", default=["60/2"])
     parser.add_argument("--repeats", type=int, default=3)
-    parser.add_argument("--automatic", action="store_true")
+    parser.add_argument("--exact-compiled", action="store_true")
+    parser.add_argument("--skip-compile", action="store_true")
+    parser.add_argument("--skip-cornering", action="store_true")
     parser.add_argument("--mpc-intervals", type=int, default=12)
     parser.add_argument("--mpc-substeps", type=int, default=1)
     parser.add_argument("--steps", type=int, default=12)
+    parser.add_argument("--rounds", type=int, default=2)
     args = parser.parse_args()
-    for grid in args.grids:
-        intervals, substeps = (int(v) for v in grid.split("/"))
-        cornering(intervals, substeps, True, args.repeats)
-        if args.automatic:
-            cornering(intervals, substeps, False, 1)
-    for solver, hessian in (
-        (MpcSolver.IPOPT, Hessian.EXACT),
-        (MpcSolver.IPOPT, Hessian.GAUSS_NEWTON),
-        (MpcSolver.RTI, Hessian.EXACT),
-    ):
-        mpc_steps(args.mpc_intervals, args.mpc_substeps, args.steps, solver, hessian)
+    if not args.skip_compile:
+        for substeps in sorted({args.mpc_substeps, 2}):
+            compile_times(substeps)
+    if not args.skip_cornering:
+        for grid in args.grids:
+            intervals, substeps = (int(v) for v in grid.split("/"))
+            cornering(intervals, substeps, args.repeats, args.exact_compiled)
+    mpc_steps(args.mpc_intervals, args.mpc_substeps, args.steps, args.rounds)
 
 
 if __name__ == "__main__":

@@ -23,7 +23,7 @@ import numpy as np
 from roadtrain.errors import RoadtrainValidationError
 from roadtrain.models import OneTrackModel
 from roadtrain.ocp.adapter import VehicleAdapter
-from roadtrain.ocp.mpc import MpcSettings, MpcTrajectoryGenerator
+from roadtrain.ocp.mpc import MpcSettings, MpcSolver, MpcTrajectoryGenerator
 from roadtrain.ocp.road_frame import RoadFrame
 from roadtrain.parameter_sets import load_combination
 from roadtrain.road import Road, county_road
@@ -78,6 +78,7 @@ def drive_county_road(
     speed: float = 19.44,
     combination: str = "a_double_6x4",
     mpc: MpcSettings | None = None,
+    mpc_solver: MpcSolver = MpcSolver.IPOPT,
 ) -> CountyRoadDrive:
     """Drive ``length`` [m] of ``county_road(seed)`` from ``start`` with ``strategy``.
 
@@ -94,7 +95,9 @@ def drive_county_road(
     combination
         Shipped combination name.
     mpc
-        MPC settings (default: :class:`MpcSettings` at ``speed``).
+        MPC settings (default: :class:`MpcSettings` at ``speed`` with ``mpc_solver``).
+    mpc_solver
+        How the default MPC settings solve each step (IPOPT or the real-time iteration).
     """
     if not isinstance(strategy, Strategy):
         raise RoadtrainValidationError("strategy", strategy, "must be a Strategy")
@@ -105,7 +108,9 @@ def drive_county_road(
     if strategy is Strategy.DRIVER:
         channels = _drive_with_driver(model, road, start, length, speed)
     else:
-        settings = mpc or MpcSettings(cruise_speed=speed)
+        if not isinstance(mpc_solver, MpcSolver):
+            raise RoadtrainValidationError("mpc_solver", mpc_solver, "must be an MpcSolver")
+        settings = mpc or MpcSettings(cruise_speed=speed, solver=mpc_solver)
         run = MpcTrajectoryGenerator(model, road, settings).run(start=start, length=length)
         channels = {name: run.channel(name) for name in _names(model)}
     return _measure(strategy, seed, model, road, channels)

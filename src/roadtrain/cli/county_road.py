@@ -11,16 +11,28 @@ from typing import Any
 __all__ = ["county_road_drive"]
 
 
-def county_road_drive(combination: str, strategy: str, out: Path) -> dict[str, Any]:
+def county_road_drive(
+    combination: str, strategy: str, out: Path, mpc_solver: str = "ipopt"
+) -> dict[str, Any]:
     """Drive county road seed 0 with ``strategy``; write ``county_road_<strategy>.json`` and the
-    comparison table (markdown) to ``out``; return the summary printed by the command."""
+    comparison table (markdown) to ``out``; return the summary printed by the command.
+    ``mpc_solver`` (``ipopt`` or ``rti``) is how the MPC strategy solves each step."""
     from roadtrain.automation.county_road import Strategy, comparison_table, drive_county_road
+    from roadtrain.errors import RoadtrainValidationError
     from roadtrain.files import write_json_atomic, write_text_atomic
+    from roadtrain.ocp.mpc import MpcSolver
 
-    drive = drive_county_road(Strategy(strategy), 0, combination=combination)
+    try:
+        solver = MpcSolver(mpc_solver)
+    except ValueError:
+        raise RoadtrainValidationError(
+            "mpc_solver", mpc_solver, "must be one of " + ", ".join(m.value for m in MpcSolver)
+        ) from None
+    drive = drive_county_road(Strategy(strategy), 0, combination=combination, mpc_solver=solver)
     summary = {
         "scenario": "county-road",
         "strategy": strategy,
+        "mpc_solver": solver.value if strategy == "mpc" else None,
         "seed": drive.seed,
         "combination": combination,
         "metrics": dataclasses.asdict(drive.metrics),

@@ -39,6 +39,13 @@ class PlantChoice(enum.StrEnum):
     two_track = "two-track"
 
 
+class MpcSolverChoice(enum.StrEnum):
+    """How the county-road MPC solves each step."""
+
+    ipopt = "ipopt"
+    rti = "rti"
+
+
 class StrategyChoice(enum.StrEnum):
     """Strategy for the external scenarios (county-road)."""
 
@@ -57,6 +64,10 @@ def drive_command(
     duration: float | None = typer.Option(None, help="Driven time [s] (default: the scenario's)."),
     strategy: StrategyChoice = typer.Option(
         StrategyChoice.driver, help="county-road only: the driver model or the MPC."
+    ),
+    mpc_solver: MpcSolverChoice = typer.Option(
+        MpcSolverChoice.ipopt,
+        help="county-road MPC only: IPOPT to convergence or one real-time iteration per step.",
     ),
     out: Path = typer.Option(
         Path("drive_out"), help="Output folder (cycles.parquet, summary.json)."
@@ -81,7 +92,9 @@ def drive_command(
         fail(RoadtrainValidationError("--ltr-every", ltr_every, "must be >= 1"))
     check_output_dir(out)
     if scenario in EXTERNAL_SCENARIOS:
-        external = EXTERNAL_SCENARIOS[scenario](combination, strategy.value, out)
+        external = EXTERNAL_SCENARIOS[scenario](
+            combination, strategy.value, out, mpc_solver=mpc_solver.value
+        )
         console.print(json.dumps(external, indent=1, default=str))
         return
     if scenario == "county-road":

@@ -232,6 +232,8 @@ class CorneringSolution:
     lane_left: np.ndarray
     stats: SolverStats
     limits: Limits
+    #: IPOPT's ``(lam_x, lam_g)`` of the scaled NLP (warm start of the next MPC step)
+    multipliers: tuple[np.ndarray, np.ndarray] | None = field(default=None, metadata={"unit": "-"})
 
     def state(self, name: str) -> np.ndarray:
         """One state along the nodes."""
@@ -282,6 +284,13 @@ class CorneringProblem:
         The lane driven.
     expand
         Build the NLP as one ``SX`` graph (IPOPT's ``expand`` option).
+    hessian
+        The second derivatives (:class:`Hessian`; exact by default).
+    structured
+        Stage-wise derivatives (:mod:`roadtrain.ocp.structured`).
+    compiled
+        Run the stage functions as generated, compiled C (:mod:`roadtrain.ocp.compiled`;
+        structured problems; the ``SX`` interpreter where no C compiler is found).
     """
 
     def __init__(
@@ -294,6 +303,7 @@ class CorneringProblem:
         expand: bool = False,
         hessian: Hessian | None = None,
         structured: bool = True,
+        compiled: bool = False,
     ) -> None:
         import casadi as ca
 
@@ -343,7 +353,9 @@ class CorneringProblem:
         self.structured = structured and hessian != Hessian.LIMITED_MEMORY
         solver_options: dict[str, Any] = {"print_time": False}
         if self.structured:
-            stages = StageFunctions(sp, o.substeps, self.scale_z, self.scale_w, N_WEIGHTS)
+            stages = StageFunctions(
+                sp, o.substeps, self.scale_z, self.scale_w, N_WEIGHTS, compiled=compiled
+            )
             self.stages = stages
             stage_q = ca.vertcat(
                 ca.repmat(weights, 1, n),
@@ -362,6 +374,9 @@ class CorneringProblem:
             self.nlp = nlp_s
             cost, g = nlp_s.f, nlp_s.g
             solver_options.update(nlp_s.options(gauss_newton=hessian == Hessian.GAUSS_NEWTON))
+            if stages.compiled:
+                # compiled stages have no CasADi derivatives: no parametric sensitivities
+                solver_options["calc_lam_p"] = False
         else:
             cost, g = automatic_nlp(
                 sp, o.substeps, zs, ws, (weights, cd, cp, vref), ds, self.scale_z, self.scale_w
@@ -379,6 +394,9 @@ class CorneringProblem:
             ipopt["hessian_approximation"] = "limited-memory"
         solver_options["ipopt"] = ipopt
         self.solver = ca.nlpsol("cornering", "ipopt", nlp, solver_options)  # type: ignore[arg-type]
+        # warm start (primal and multipliers, MPC): built on first use
+        self._nlp, self._solver_options = nlp, solver_options
+        self._warm_solver: Any = None
         self.outputs_map = sp.outputs.map(n + 1)
         self._cd = fr.interval_coefficients(self.station, ds).T
         self._cp = fr.node_coefficients(self.station).T
@@ -470,13 +488,16 @@ class CorneringProblem:
         start: float | None = None,
         start_state: np.ndarray | None = None,
         speed_reference: np.ndarray | None = None,
+        multipliers: tuple[np.ndarray, np.ndarray] | None = None,
     ) -> CorneringSolution:
         """Solve for ``objective``; raises :class:`OptimisationFailed` unless IPOPT converges.
 
         ``start`` moves the grid to begin at that station [m] (same length and intervals),
         ``start_state`` replaces the straight-running start (spatial state, time entry reset to
         0), ``speed_reference`` gives ``v_ref`` [m/s] per node for the speed-tracking term.
-        Both serve the receding-horizon use (:mod:`roadtrain.ocp.mpc`).
+        ``multipliers`` (``(lam_x, lam_g)`` of the scaled NLP, e.g. a previous solution's,
+        shifted) warm-start IPOPT's duals too (``warm_start_init_point``). All serve the
+        receding-horizon use (:mod:`roadtrain.ocp.mpc`).
         """
         weights, x0, p, bounds = self.nlp_inputs(
             objective,
@@ -487,10 +508,14 @@ class CorneringProblem:
             speed_reference=speed_reference,
         )
         limits = limits or Limits()
+        solver, extra = self.solver, {}
+        if multipliers is not None:
+            solver = self._warm()
+            extra = {"lam_x0": multipliers[0], "lam_g0": multipliers[1]}
         started, cpu = time.perf_counter(), time.process_time()
-        sol = self.solver(x0=x0, p=p, **bounds)
+        sol = solver(x0=x0, p=p, **bounds, **extra)
         elapsed, cpu = time.perf_counter() - started, time.process_time() - cpu
-        st = self.solver.stats()
+        st = solver.stats()
         stats = SolverStats(
             success=bool(st["success"]),
             status=str(st["return_status"]),
@@ -507,7 +532,25 @@ class CorneringProblem:
                 stats,
             )
         z, w = self.unpack(np.asarray(sol["x"]).ravel())
-        return self._solution(weights, z, w, stats, limits)
+        lam = (np.asarray(sol["lam_x"]).ravel(), np.asarray(sol["lam_g"]).ravel())
+        return self._solution(weights, z, w, stats, limits, lam)
+
+    def _warm(self) -> Any:
+        """The IPOPT solver for warm starts from primal and dual values (MPC settings)."""
+        import casadi as ca
+
+        if self._warm_solver is None:
+            options = dict(self._solver_options)
+            options["ipopt"] = {
+                **options["ipopt"],
+                "warm_start_init_point": "yes",
+                "warm_start_bound_push": 1e-6,
+                "warm_start_slack_bound_push": 1e-6,
+                "warm_start_mult_bound_push": 1e-6,
+                "mu_init": 1e-4,
+            }
+            self._warm_solver = ca.nlpsol("cornering_warm", "ipopt", self._nlp, options)
+        return self._warm_solver
 
     def nlp_inputs(
         self,
@@ -588,6 +631,7 @@ class CorneringProblem:
         w: np.ndarray,
         stats: SolverStats,
         limits: Limits,
+        multipliers: tuple[np.ndarray, np.ndarray] | None = None,
     ) -> CorneringSolution:
         sp = self.spatial
         w_nodes = np.hstack([w, w[:, -1:]])
@@ -607,6 +651,7 @@ class CorneringProblem:
             lane_left=left,
             stats=stats,
             limits=limits,
+            multipliers=multipliers,
         )
 
 

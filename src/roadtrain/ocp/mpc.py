@@ -93,8 +93,16 @@ class MpcSettings:
     hessian: Hessian = Hessian.EXACT
     qp_solver: QpSolver = QpSolver.OSQP
     plant: Plant = Plant.ONE_TRACK
+    #: stage functions as generated, compiled C (:mod:`roadtrain.ocp.compiled`; the ``SX``
+    #: interpreter where no C compiler is found)
+    compiled: bool = True
+    #: carry IPOPT's multipliers (shifted) to the next step with the primal plan
+    warm_multipliers: bool = True
 
     def __post_init__(self) -> None:
+        for name in ("compiled", "warm_multipliers"):
+            if not isinstance(getattr(self, name), bool):
+                raise RoadtrainValidationError(name, getattr(self, name), "must be True or False")
         for name, kind in (
             ("solver", MpcSolver),
             ("qp_solver", QpSolver),
@@ -213,7 +221,9 @@ class MpcTrajectoryGenerator:
             tolerance=1e-5,
             max_iterations=200,
         )
-        self.problem = CorneringProblem(model, road, options, lane_id=lane_id, hessian=st.hessian)
+        self.problem = CorneringProblem(
+            model, road, options, lane_id=lane_id, hessian=st.hessian, compiled=st.compiled
+        )
         self.model = model
         self.rti = (
             RealTimeIteration(self.problem, st.qp_solver) if st.solver is MpcSolver.RTI else None
@@ -257,7 +267,7 @@ class MpcTrajectoryGenerator:
         start = min(s0, self.road.length - pb.length)
         offsets = np.linspace(0.0, pb.length, pb.options.intervals + 1)
         vref = self.reference_speed(start + offsets)
-        shifted = None if guess is None else _shift(guess, start, offsets)
+        shifted = None if guess is None else _shift(guess, start, offsets, pb.spatial.n_path)
         if self.rti is not None and shifted is not None:
             return self.rti.step(
                 self.settings.weights(),
@@ -267,6 +277,7 @@ class MpcTrajectoryGenerator:
                 start_state=z0,
                 speed_reference=vref,
             )
+        warm = self.settings.warm_multipliers and shifted is not None
         return pb.solve(
             self.settings.weights(),
             limits=self.limits,
@@ -274,6 +285,7 @@ class MpcTrajectoryGenerator:
             start=start,
             start_state=z0,
             speed_reference=vref,
+            multipliers=shifted.multipliers if warm and shifted is not None else None,
         )
 
     def run(self, *, start: float = 0.0, length: float = 300.0) -> MpcRun:
@@ -344,13 +356,34 @@ class MpcTrajectoryGenerator:
         return sim.run()
 
 
-def _shift(previous: CorneringSolution, start: float, offsets: np.ndarray) -> CorneringSolution:
-    """The previous plan re-sampled on the new grid (held at its end beyond it)."""
+def _shift(
+    previous: CorneringSolution, start: float, offsets: np.ndarray, n_path: int
+) -> CorneringSolution:
+    """The previous plan re-sampled on the new grid (held at its end beyond it), and its
+    multipliers with it (node rows at the nodes, interval rows at the interval starts)."""
     s_new = start + offsets
     states = np.vstack([np.interp(s_new, previous.station, row) for row in previous.states])
     states[previous.state_names.index("time")] -= states[previous.state_names.index("time"), 0]
     mid = s_new[:-1]
     controls = np.vstack([np.interp(mid, previous.station[:-1], row) for row in previous.controls])
+    multipliers = None
+    if previous.multipliers is not None:
+        nz, nw = previous.states.shape[0], previous.controls.shape[0]
+        n = previous.controls.shape[1]
+        lam_x, lam_g = previous.multipliers
+
+        def resample(values: np.ndarray, rows: int, nodes: bool) -> np.ndarray:
+            grid, new = (previous.station, s_new) if nodes else (previous.station[:-1], mid)
+            table = values.reshape((rows, -1), order="F")
+            return np.vstack([np.interp(new, grid, row) for row in table]).ravel(order="F")
+
+        nzv, ndef = nz * (n + 1), nz * n
+        multipliers = (
+            np.concatenate([resample(lam_x[:nzv], nz, True), resample(lam_x[nzv:], nw, False)]),
+            np.concatenate(
+                [resample(lam_g[:ndef], nz, False), resample(lam_g[ndef:], n_path, True)]
+            ),
+        )
     return CorneringSolution(
         objective=previous.objective,
         station=s_new,
@@ -364,4 +397,5 @@ def _shift(previous: CorneringSolution, start: float, offsets: np.ndarray) -> Co
         lane_left=previous.lane_left,
         stats=previous.stats,
         limits=previous.limits,
+        multipliers=multipliers,
     )

@@ -120,6 +120,7 @@ class StageFunctions:
         scale_z: np.ndarray,
         scale_w: np.ndarray,
         n_weights: int,
+        compiled: bool = False,
     ) -> None:
         import casadi as ca
 
@@ -173,7 +174,9 @@ class StageFunctions:
         self.hessian = ca.Function("stage_hess", [a, q, sigma, lam], [_nonzeros(hess)])
         self.gauss_newton = ca.Function("stage_gn", [a, q], [_nonzeros(gn)])
         # everything one real-time iteration needs, in one function (shared subexpressions)
-        self.rti = ca.Function("stage_rti", [a, q], [cost, grad, g, _nonzeros(jac), _nonzeros(gn)])
+        self.rti: Any = ca.Function(
+            "stage_rti", [a, q], [cost, grad, g, _nonzeros(jac), _nonzeros(gn)]
+        )
         self.residual_check = ca.Function("stage_res", [a, q], [weights[0] * dt + ca.sumsqr(res)])
         # terminal stage: path constraints of the last node with the last interval's control
         b = ca.SX.sym("b", nz + nw)
@@ -191,6 +194,29 @@ class StageFunctions:
         self.term_eval = ca.Function("term", [b, qt], [path_t])
         self.term_jacobian = ca.Function("term_jac", [b, qt], [path_t, _nonzeros(jac_t)])
         self.term_hessian = ca.Function("term_hess", [b, qt, lam_t], [_nonzeros(hess_t)])
+        #: whether the first-order and Gauss-Newton functions run as compiled C
+        self.compiled = False
+        if compiled:
+            self._compile()
+
+    #: The functions :meth:`_compile` replaces (the exact Hessians stay ``SX``: ~5 x 10^5
+    #: instructions, minutes to compile).
+    COMPILED = ("eval", "gradient", "jacobian", "gauss_newton", "term_eval", "term_jacobian")
+
+    def _compile(self) -> None:
+        """Replace :attr:`COMPILED` by generated, compiled C (:mod:`roadtrain.ocp.compiled`);
+        any that cannot be compiled stays ``SX``."""
+        from roadtrain.ocp.compiled import compile_functions
+
+        sx = [getattr(self, name) for name in self.COMPILED]
+        out = compile_functions(sx)
+        for name, function in zip(self.COMPILED, out, strict=True):
+            setattr(self, name, function)
+        self.compiled = any(a is not b for a, b in zip(out, sx, strict=True))
+        if self.compiled:
+            # the real-time iteration takes its data from the compiled functions (one
+            # combined function would compile the same expressions twice)
+            self.rti = None
 
 
 def _nonzeros(m: Any) -> Any:
@@ -298,7 +324,12 @@ class StructuredNlp:
             ["hess"],
         )
         # the data of one real-time iteration from a single pass over the stages
-        _, r_grad, r_g, r_jac, r_gn = st.rti.map(n)(a, stage_q)
+        if st.rti is not None:
+            _, r_grad, r_g, r_jac, r_gn = st.rti.map(n)(a, stage_q)
+        else:
+            _, r_grad = st.gradient.map(n)(a, stage_q)
+            r_g, r_jac = st.jacobian.map(n)(a, stage_q)
+            r_gn = gn
         r_gt, r_jt = st.term_jacobian(b, term_q)
         #: ``(H_gn, grad f, g, J_g)`` as ``MX`` of ``x`` and ``p`` (:mod:`roadtrain.ocp.rti`)
         self.rti_data = (
