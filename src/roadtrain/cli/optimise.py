@@ -22,6 +22,13 @@ class ObjectiveChoice(enum.StrEnum):
     min_jerk = "min-jerk"
 
 
+class HessianChoice(enum.StrEnum):
+    """IPOPT's second derivatives."""
+
+    exact = "exact"
+    gauss_newton = "gauss-newton"
+
+
 @optimise_app.command("cornering")
 def cornering(
     objective: list[ObjectiveChoice] = typer.Option(  # noqa: B008
@@ -32,11 +39,23 @@ def cornering(
     radius: float = typer.Option(150.0, help="Radius of the curve's arc [m]."),
     intervals: int = typer.Option(40, help="Shooting intervals over the 300 m road."),
     out: Path = typer.Option(Path("out"), help="Output folder."),
+    compiled: bool = typer.Option(
+        False, help="Stage functions as compiled C (first run compiles them, then cached)."
+    ),
+    hessian: HessianChoice = typer.Option(
+        HessianChoice.exact, help="Exact Hessian or the Gauss-Newton one of the stage costs."
+    ),
 ) -> None:
     """Optimise the combination through the thesis fig. 5.2 curve; write JSON and a G-g figure."""
     from roadtrain.errors import RoadtrainError
     from roadtrain.models import OneTrackModel
-    from roadtrain.ocp import CorneringOptions, CorneringProblem, Objective, thesis_curve
+    from roadtrain.ocp import (
+        CorneringOptions,
+        CorneringProblem,
+        Hessian,
+        Objective,
+        thesis_curve,
+    )
     from roadtrain.ocp.gg import GgDiagram
     from roadtrain.parameter_sets import load_combination
     from roadtrain.units import kmh_to_ms
@@ -47,7 +66,13 @@ def cornering(
         speed = kmh_to_ms(speed_kmh)
         options = CorneringOptions(entry_speed=speed, min_mean_speed=speed, intervals=intervals)
         with console.status("building the NLP ..."):
-            problem = CorneringProblem(model, thesis_curve(radius=radius), options)
+            problem = CorneringProblem(
+                model,
+                thesis_curve(radius=radius),
+                options,
+                hessian=Hessian(hessian.value),
+                compiled=compiled,
+            )
         table = Table(
             "objective",
             "status",

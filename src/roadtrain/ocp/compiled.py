@@ -33,7 +33,7 @@ import subprocess
 import tempfile
 import time
 from concurrent.futures import ThreadPoolExecutor
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -71,8 +71,10 @@ class CompileReport:
     compiled: int  #: functions compiled now (cold)
     loaded: int  #: functions loaded from the disk cache or this process (warm)
     fallback: int  #: functions left in the SX interpreter
-    compile_time: float  #: wall time of the compilations [s]
-    load_time: float  #: wall time of generation, hashing and loading [s]
+    #: wall time of the compilations
+    compile_time: float = field(metadata={"unit": "s"})
+    #: wall time of generation, hashing and loading
+    load_time: float = field(metadata={"unit": "s"})
     flags: tuple[str, ...]
 
 

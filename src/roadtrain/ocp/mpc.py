@@ -91,7 +91,7 @@ class MpcSettings:
     substeps: int = 2
     solver: MpcSolver = MpcSolver.IPOPT
     hessian: Hessian = Hessian.EXACT
-    qp_solver: QpSolver = QpSolver.OSQP
+    qp_solver: QpSolver = QpSolver.QPOASES
     plant: Plant = Plant.ONE_TRACK
     #: stage functions as generated, compiled C (:mod:`roadtrain.ocp.compiled`; the ``SX``
     #: interpreter where no C compiler is found)

@@ -15,9 +15,16 @@ solver applies). Linearisation, assembly and the QP are one pre-built CasADi ``F
 (stage functions mapped over the horizon, scattered into the sparse patterns, the QP solver
 called inside), so a step is a single call with no Python in the loop.
 
-QP solvers (:class:`QpSolver`): OSQP (ADMM, sparse) and qrqp (CasADi's active-set, sparse QR).
-HPIPM is not offered: its CasADi interface detects the stage structure from the variable order
-(``x_0, u_0, x_1, ...``), and this NLP orders all states before all controls.
+QP solvers (:class:`QpSolver`): OSQP (ADMM, sparse) and qrqp (CasADi's active-set, sparse QR)
+on the sparse QP in all variables; or qpOASES (dense active set) on the *condensed* QP
+(:func:`condensed_qp`): the linearised shooting defects ``dz_{k+1} = A_k dz_k + B_k dw_k + c_k``
+(``dz_0`` fixed by the initial-state bound) eliminate the states, ``dx = T dw + t``, leaving
+``nw N`` unknowns (24 for 12 intervals) with ``H_c = T^T H T``, ``g_c = T^T (H t + grad f)``
+and the path and state bounds as dense general constraints. The elimination is exact, so both
+forms have the same solution; the condensed one is solved to the active-set's precision (the
+sparse OSQP stops at its ADMM tolerance) and ~10x faster. HPIPM is not offered: its CasADi
+interface detects the stage structure from the variable order (``x_0, u_0, x_1, ...``), and
+this NLP orders all states before all controls.
 """
 
 from __future__ import annotations
@@ -43,8 +50,9 @@ __all__ = ["QpSolver", "RealTimeIteration"]
 class QpSolver(enum.Enum):
     """The QP solver of the real-time iteration (all bundled with CasADi)."""
 
-    OSQP = "osqp"
-    QRQP = "qrqp"
+    OSQP = "osqp"  #: sparse QP, ADMM
+    QRQP = "qrqp"  #: sparse QP, CasADi's active set
+    QPOASES = "qpoases"  #: condensed dense QP, qpOASES (states eliminated)
 
 
 def _qp_options(solver: QpSolver) -> dict[str, Any]:
@@ -60,7 +68,63 @@ def _qp_options(solver: QpSolver) -> dict[str, Any]:
             "warm_start_primal": True,
             "error_on_fail": False,
         }
+    if solver is QpSolver.QPOASES:
+        return {
+            "printLevel": "none",
+            "sparse": False,
+            "hessian_type": "posdef",
+            "error_on_fail": False,
+        }
     return {"print_iter": False, "print_header": False, "error_on_fail": False}
+
+
+def condensed_qp(
+    problem: CorneringProblem, x: Any, lbx: Any, ubx: Any, lbg: Any, ubg: Any
+) -> tuple[dict[str, Any], Any, Any]:
+    """The QP of one real-time iteration with the states eliminated (module docstring).
+
+    Returns the ``conic`` arguments in the step of the controls ``dw`` (scaled) and ``(T, t)``
+    with ``dx = T dw + t`` (``MX``).
+    """
+    import casadi as ca
+
+    nlp = problem.nlp
+    lay, n = nlp.layout, problem.options.intervals
+    nz, nw = problem.spatial.nz, problem.spatial.nw
+    h, grad, g, jac = nlp.rti_data
+    nzv, nu = nz * (n + 1), nw * n
+    tz, vz = ca.MX(nz, nu), lbx[:nz] - x[:nz]  # dz_0: the initial-state bound
+    blocks, offsets = [tz], [vz]
+    for k in range(n):
+        rows = list(range(k * nz, (k + 1) * nz))
+        a = jac[rows, list(range(k * nz, (k + 1) * nz))]
+        b = jac[rows, list(range(nzv + k * nw, nzv + (k + 1) * nw))]
+        select = ca.DM(
+            ca.Sparsity.triplet(nw, nu, list(range(nw)), list(range(k * nw, (k + 1) * nw))), 1.0
+        )
+        # (d defect_k / d z_{k+1} = -I in the scaled variables)
+        tz = ca.mtimes(a, tz) + ca.mtimes(b, select)
+        vz = g[rows] + ca.mtimes(a, vz)
+        blocks.append(tz)
+        offsets.append(vz)
+    t_mat = ca.vertcat(*blocks, ca.DM.eye(nu))
+    t_vec = ca.vertcat(*offsets, ca.DM.zeros(nu))
+    h_c = ca.mtimes(t_mat.T, ca.mtimes(h, t_mat))
+    g_c = ca.mtimes(t_mat.T, ca.mtimes(h, t_vec) + grad)
+    path = list(range(nz * n, lay.ng))
+    j_path = jac[path, :]
+    a_c = ca.vertcat(ca.mtimes(j_path, t_mat), ca.vertcat(*blocks[1:]))
+    c = ca.vertcat(ca.mtimes(j_path, t_vec) + g[path], ca.vertcat(*offsets[1:]))
+    args = {
+        "h": ca.densify(0.5 * (h_c + h_c.T)),
+        "g": g_c,
+        "a": ca.densify(a_c),
+        "lba": ca.vertcat(lbg[path], lbx[nz:nzv] - x[nz:nzv]) - c,
+        "uba": ca.vertcat(ubg[path], ubx[nz:nzv] - x[nz:nzv]) - c,
+        "lbx": lbx[nzv:] - x[nzv:],
+        "ubx": ubx[nzv:] - x[nzv:],
+    }
+    return args, t_mat, t_vec
 
 
 class RealTimeIteration:
@@ -74,7 +138,7 @@ class RealTimeIteration:
         The QP solver.
     """
 
-    def __init__(self, problem: CorneringProblem, qp_solver: QpSolver = QpSolver.OSQP) -> None:
+    def __init__(self, problem: CorneringProblem, qp_solver: QpSolver = QpSolver.QPOASES) -> None:
         import casadi as ca
 
         if not isinstance(problem, CorneringProblem) or not problem.structured:
@@ -88,20 +152,32 @@ class RealTimeIteration:
         nlp = problem.nlp
         lay = nlp.layout
         x, p = nlp.x, nlp.p
-        h, grad, g, jac = nlp.rti_data
-        self.qp = ca.conic(
-            "rti_qp",
-            qp_solver.value,
-            {"h": h.sparsity(), "a": jac.sparsity()},
-            _qp_options(qp_solver),
-        )
         lbx, ubx = ca.MX.sym("lbx", lay.nx), ca.MX.sym("ubx", lay.nx)
         lbg, ubg = ca.MX.sym("lbg", lay.ng), ca.MX.sym("ubg", lay.ng)
-        sol = self.qp(h=h, g=grad, a=jac, lba=lbg - g, uba=ubg - g, lbx=lbx - x, ubx=ubx - x)
+        if qp_solver is QpSolver.QPOASES:
+            args, t_mat, t_vec = condensed_qp(problem, x, lbx, ubx, lbg, ubg)
+            self.qp = ca.conic(
+                "rti_qp",
+                qp_solver.value,
+                {"h": args["h"].sparsity(), "a": args["a"].sparsity()},
+                _qp_options(qp_solver),
+            )
+            sol = self.qp(**args)
+            step = ca.mtimes(t_mat, sol["x"]) + t_vec
+        else:
+            h, grad, g, jac = nlp.rti_data
+            self.qp = ca.conic(
+                "rti_qp",
+                qp_solver.value,
+                {"h": h.sparsity(), "a": jac.sparsity()},
+                _qp_options(qp_solver),
+            )
+            sol = self.qp(h=h, g=grad, a=jac, lba=lbg - g, uba=ubg - g, lbx=lbx - x, ubx=ubx - x)
+            step = sol["x"]
         self.step_function = ca.Function(
             "rti_step",
             [x, p, lbx, ubx, lbg, ubg],
-            [x + sol["x"], sol["cost"]],
+            [x + step, sol["cost"]],
             ["x", "p", "lbx", "ubx", "lbg", "ubg"],
             ["x_next", "qp_cost"],
         )
@@ -128,6 +204,15 @@ class RealTimeIteration:
             start_state=start_state,
             speed_reference=speed_reference,
         )
+        nz = pb.spatial.nz
+        if self.qp_solver is QpSolver.QPOASES and not np.array_equal(
+            bounds["lbx"][:nz], bounds["ubx"][:nz]
+        ):
+            raise RoadtrainValidationError(
+                "start_state",
+                "free entries",
+                "the condensed QP eliminates the states from a fixed initial state",
+            )
         started, cpu = time.perf_counter(), time.process_time()
         out = self.step_function(x0, p, bounds["lbx"], bounds["ubx"], bounds["lbg"], bounds["ubg"])
         elapsed, cpu = time.perf_counter() - started, time.process_time() - cpu
