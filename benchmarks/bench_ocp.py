@@ -27,9 +27,9 @@ Run::
 from __future__ import annotations
 
 import argparse
-import os
 import tempfile
 import time
+from pathlib import Path
 
 import numpy as np
 
@@ -51,9 +51,9 @@ def compile_times(substeps: int) -> None:
     model = OneTrackModel(load_combination(MODEL))
     options = CorneringOptions(length=40.0, intervals=4, substeps=substeps)
     pb = CorneringProblem(model, thesis_curve(), options)
-    saved = os.environ.get("ROADTRAIN_CACHE_DIR")
+    saved = compiled_stage.cache_directory
     with tempfile.TemporaryDirectory() as directory:
-        os.environ["ROADTRAIN_CACHE_DIR"] = directory
+        compiled_stage.cache_directory = lambda: Path(directory)  # type: ignore[assignment]
         try:
             figures = []
             for _ in range(2):
@@ -63,10 +63,7 @@ def compile_times(substeps: int) -> None:
                 total = time.perf_counter() - started
                 figures.append((total, compiled_stage.last_report()))
         finally:
-            if saved is None:
-                os.environ.pop("ROADTRAIN_CACHE_DIR", None)
-            else:
-                os.environ["ROADTRAIN_CACHE_DIR"] = saved
+            compiled_stage.cache_directory = saved  # type: ignore[assignment]
     (cold, rep_cold), (warm, rep_warm) = figures
     assert rep_cold is not None and rep_warm is not None
     print(
@@ -170,6 +167,7 @@ def main() -> None:
     parser.add_argument("--exact-compiled", action="store_true")
     parser.add_argument("--skip-compile", action="store_true")
     parser.add_argument("--skip-cornering", action="store_true")
+    parser.add_argument("--skip-mpc", action="store_true")
     parser.add_argument("--mpc-intervals", type=int, default=12)
     parser.add_argument("--mpc-substeps", type=int, default=1)
     parser.add_argument("--steps", type=int, default=12)
@@ -182,7 +180,8 @@ def main() -> None:
         for grid in args.grids:
             intervals, substeps = (int(v) for v in grid.split("/"))
             cornering(intervals, substeps, args.repeats, args.exact_compiled)
-    mpc_steps(args.mpc_intervals, args.mpc_substeps, args.steps, args.rounds)
+    if not args.skip_mpc:
+        mpc_steps(args.mpc_intervals, args.mpc_substeps, args.steps, args.rounds)
 
 
 if __name__ == "__main__":

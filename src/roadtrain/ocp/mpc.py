@@ -12,10 +12,12 @@ Speed profile: the cruise speed, capped in curves at ``sqrt(a_y,comfort / |kappa
 approached with at most ``comfort_deceleration``: ``v_ref(s) = min_{s' >= s}
 sqrt(v_cap(s')^2 + 2 b (s' - s))`` (so the slowing starts before the curve, not in it).
 
-Solvers (:class:`MpcSolver`): full IPOPT each step (exact stage-wise Hessian,
-:mod:`roadtrain.ocp.structured`), warm-started from the shifted plan; or the real-time
-iteration (:mod:`roadtrain.ocp.rti`): one Gauss-Newton QP per step on the linearisation about
-the shifted plan (the first plan of a run comes from IPOPT).
+Solvers (:class:`MpcSolver`): full IPOPT each step (stage-wise Hessian, exact or Gauss-Newton,
+:mod:`roadtrain.ocp.structured`), warm-started from the shifted plan and its shifted
+multipliers; or the real-time iteration (:mod:`roadtrain.ocp.rti`): one Gauss-Newton QP per
+step on the linearisation about the shifted plan (condensed, qpOASES, by default; the first plan
+of a run comes from IPOPT). The stage functions run as compiled C by default
+(:mod:`roadtrain.ocp.compiled`; the ``SX`` interpreter where no C compiler is found).
 
 Plants (:class:`Plant`): the one-track model the plan uses, or the two-track model with roll and
 load transfer of the same combination (thesis 4.3.1), driven by the same steer angle and

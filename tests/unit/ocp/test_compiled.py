@@ -33,7 +33,8 @@ needs_compiler = pytest.mark.skipif(
 
 @pytest.fixture
 def cache(tmp_path, monkeypatch):  # type: ignore[no-untyped-def]
-    monkeypatch.setenv("ROADTRAIN_CACHE_DIR", str(tmp_path))
+    # (roadtrain.jit.cache_directory is resolved once per process: patch its use here)
+    monkeypatch.setattr(compiled, "cache_directory", lambda: tmp_path)
     monkeypatch.setenv("ROADTRAIN_OCP_COMPILE", "1")
     monkeypatch.setattr(compiled, "_LOADED", {})
     return tmp_path
@@ -73,7 +74,7 @@ def test_fallback_without_compiler_returns_the_sx_functions(cache, monkeypatch) 
     assert not compiled.compilation_enabled()
     assert compiled.compile_functions([sx]) == [sx]
     monkeypatch.undo()
-    monkeypatch.setenv("ROADTRAIN_CACHE_DIR", str(cache))
+    monkeypatch.setattr(compiled, "cache_directory", lambda: cache)
     monkeypatch.setenv("ROADTRAIN_OCP_COMPILE", "0")
     assert not compiled.compilation_enabled()
     (same,) = compiled.compile_functions([sx])
