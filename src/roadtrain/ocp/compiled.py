@@ -20,8 +20,10 @@ or when compilation or loading fails, :func:`compile_functions` returns the ``SX
 themselves, so everything works (slower) through the interpreter.
 
 Flags: ``-O1`` (:data:`CFLAGS`): a stage runs ~10x faster than in the virtual machine; ``-O0``
-compiles ~4x faster but runs only ~4x faster than the virtual machine (measured in
-``docs/optimal-control.md``). IEEE arithmetic is kept (no ``-ffast-math``, no FMA contraction).
+(``ROADTRAIN_OCP_OPT=-O0``) compiles ~4x faster but runs only ~4x faster than the virtual
+machine (measured in ``docs/optimal-control.md``). IEEE arithmetic is kept (no
+``-ffast-math``, no FMA contraction). The cold compilation of one stage's six functions is
+minutes on a busy 2-core machine: it is paid once per machine and combination.
 """
 
 from __future__ import annotations
@@ -46,6 +48,7 @@ __all__ = [
     "CompileReport",
     "compile_functions",
     "compilation_enabled",
+    "default_flags",
     "last_report",
 ]
 
@@ -53,6 +56,17 @@ _log = logging.getLogger(__name__)
 
 #: Compiler flags of the stage functions (optimised, position independent, IEEE arithmetic).
 CFLAGS = ("-O1", "-shared", "-fPIC", "-ffp-contract=off", "-fno-math-errno")
+
+#: Optimisation levels ``ROADTRAIN_OCP_OPT`` may choose instead of ``-O1``.
+LEVELS = ("-O0", "-O1", "-O2")
+
+
+def default_flags() -> tuple[str, ...]:
+    """:data:`CFLAGS` with the level of ``ROADTRAIN_OCP_OPT`` (``-O0`` compiles ~4x faster,
+    runs ~2.4x slower; anything not in :data:`LEVELS` keeps ``-O1``)."""
+    level = os.environ.get("ROADTRAIN_OCP_OPT", "").strip()
+    return (level, *CFLAGS[1:]) if level in LEVELS else CFLAGS
+
 
 #: Most compiler processes run at once.
 MAX_WORKERS = 2
@@ -133,13 +147,15 @@ def _compile(source: str, compiler: str, flags: tuple[str, ...], target: Path) -
 
 
 def compile_functions(
-    functions: list[Any], flags: tuple[str, ...] = CFLAGS, enabled: bool | None = None
+    functions: list[Any], flags: tuple[str, ...] | None = None, enabled: bool | None = None
 ) -> list[Any]:
     """The compiled counterparts (``casadi.external``) of the ``SX`` ``functions``, same names,
     inputs and outputs; a function that cannot be compiled is returned as it is.
 
     ``enabled``: ``None`` follows :func:`compilation_enabled`; ``False`` returns ``functions``.
+    ``flags``: ``None`` is :func:`default_flags`.
     """
+    flags = default_flags() if flags is None else tuple(flags)
     started = time.perf_counter()
     compiler = find_compiler()
     if enabled is None:

@@ -84,6 +84,7 @@ def test_fallback_without_compiler_returns_the_sx_functions(cache, monkeypatch) 
     assert not list(cache.rglob("ocp_*.so"))
 
 
+@pytest.mark.slow
 def test_forced_fallback_solves_through_the_sx_stages(monkeypatch) -> None:  # type: ignore[no-untyped-def]
     monkeypatch.setenv("ROADTRAIN_OCP_COMPILE", "0")
     model = OneTrackModel(load_combination("tractor_semitrailer_6x2"))
@@ -142,3 +143,13 @@ def test_compiled_stage_equals_the_sx_stage(cache) -> None:  # type: ignore[no-u
         e[k] = h
         fd = (np.asarray(fast.eval(a + e, q)[1]) - np.asarray(fast.eval(a - e, q)[1])).ravel()
         np.testing.assert_allclose(dense[:, k], fd / (2 * h), rtol=1e-4, atol=1e-5)
+
+
+def test_optimisation_level_follows_the_environment(monkeypatch) -> None:  # type: ignore[no-untyped-def]
+    monkeypatch.delenv("ROADTRAIN_OCP_OPT", raising=False)
+    assert compiled.default_flags() == compiled.CFLAGS
+    monkeypatch.setenv("ROADTRAIN_OCP_OPT", "-O0")
+    assert compiled.default_flags()[0] == "-O0"
+    assert compiled.default_flags()[1:] == compiled.CFLAGS[1:]
+    monkeypatch.setenv("ROADTRAIN_OCP_OPT", "-Ofast")  # not IEEE: refused, -O1 kept
+    assert compiled.default_flags() == compiled.CFLAGS
