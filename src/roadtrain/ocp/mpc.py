@@ -96,8 +96,10 @@ class MpcSettings:
     qp_solver: QpSolver = QpSolver.QPOASES
     plant: Plant = Plant.ONE_TRACK
     #: stage functions as generated, compiled C (:mod:`roadtrain.ocp.compiled`; the ``SX``
-    #: interpreter where no C compiler is found)
-    compiled: bool = True
+    #: interpreter where no C compiler is found). Off by default: the first build of a
+    #: combination's stage compiles for minutes (then it is cached on disk); the real-time
+    #: figures of ``benchmarks/bench_ocp.py`` are with it on.
+    compiled: bool = False
     #: carry IPOPT's multipliers (shifted) to the next step with the primal plan
     warm_multipliers: bool = True
 
