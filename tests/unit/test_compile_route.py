@@ -1,6 +1,6 @@
 """One compile route, keyed by what each kernel calls: no stale kernel, no needless compilation.
 
-* an edited formula (``idm_formula`` halved, in a temporary copy of the package) reaches the
+* an edited formula (the IDM halved, in a temporary copy of the package) reaches the
   compiled traffic kernel that calls it from another module (it used to keep the old value);
 * an edit to an unrelated module (a comment in ``cli/main.py``) compiles nothing: a simulation and
   a traffic rollout in a fresh process load every compiled form from the cache;
@@ -91,9 +91,9 @@ def test_an_edited_formula_reaches_the_compiled_kernel_that_calls_it(tmp_path: P
     assert before["kernel"] == pytest.approx(before["public"], rel=1e-14)
     idm = root / "roadtrain" / "traffic" / "idm.py"
     text = idm.read_text()
-    old = "    return a * (1.0 - (v / v0) ** delta - (s_star / gap) ** 2)\n"
+    old = "    return a * (1.0 - free - (s_star / gap) ** 2)\n"
     assert old in text
-    new = "    return 0.5 * a * (1.0 - (v / v0) ** delta - (s_star / gap) ** 2)\n"
+    new = "    return 0.5 * a * (1.0 - free - (s_star / gap) ** 2)\n"
     idm.write_text(text.replace(old, new))
     after = _run(root, cache, simulate=False)
     assert after["public"] == pytest.approx(0.5 * before["public"], rel=1e-14)

@@ -147,6 +147,8 @@ class EmulatedTraffic:
         self._holds: dict[int, tuple[BlindSpotCar, int]] = {}
         self._time = 0.0
         self.steps = 0
+        #: entities (road users, then obstacles) by station, kept from step to step
+        self._order = np.zeros(0, dtype=np.int64)
 
     # --- protocol ---------------------------------------------------------------------------------
     @property
@@ -170,22 +172,42 @@ class EmulatedTraffic:
             self._place_subject(subject)
         for k, event in enumerate(self._events):
             self._run_event(k, event)
-        step_kernel(self._dt, self.table.n_lanes,
-                    self._road.length if self._boundary is Boundary.RING else 0.0,
-                    self._road.length, self.s, self.v, self.acc, self.lane, self.target,
-                    self.progress, self.cooldown, self.length, self.params, self.active,
-                    self.mobil_on, self.acc_cap, self._o_s, self._o_len, self._o_v, self._o_lo,
-                    self._o_hi, self._subject_p, self._max_dec, self._min_cool,
-                    self._all_pairs)  # fmt: skip
+        self._advance(1)
         if self._holds:
             self._hold()
         self._time = (self.steps + 1) * self._dt
         self.steps += 1
 
     def run(self, n_steps: int, subject: SubjectVehicle | None = None) -> None:
-        """``n_steps`` steps with the subject fixed (or absent)."""
-        for _ in range(n_steps):
-            self.step(subject)
+        """``n_steps`` steps with the subject fixed (or absent).
+
+        Without scripted events (nothing to do between the steps) the steps run in one compiled
+        call; the result is the same as ``n_steps`` calls of :meth:`step`.
+        """
+        if self._events or self._holds:
+            for _ in range(n_steps):
+                self.step(subject)
+            return
+        if n_steps <= 0:
+            return
+        if subject is not None:
+            self._place_subject(subject)
+        self._advance(int(n_steps))
+        self.steps += int(n_steps)
+        self._time = self.steps * self._dt
+
+    def _advance(self, n_steps: int) -> None:
+        """``n_steps`` steps of the compiled kernel with the obstacles where they are."""
+        n_all = self.s.size + self._o_s.size
+        if self._order.size != n_all:  # obstacles came or went: sort afresh
+            self._order = np.argsort(np.concatenate((self.s, self._o_s)), kind="stable")
+        step_kernel(n_steps, self._dt, self.table.n_lanes,
+                    self._road.length if self._boundary is Boundary.RING else 0.0,
+                    self._road.length, self.s, self.v, self.acc, self.lane, self.target,
+                    self.progress, self.cooldown, self.length, self.params, self.active,
+                    self.mobil_on, self.acc_cap, self._o_s, self._o_len, self._o_v, self._o_lo,
+                    self._o_hi, self._subject_p, self._max_dec, self._min_cool,
+                    self._all_pairs, self._order)  # fmt: skip
 
     def snapshot(self) -> TrafficSnapshot:
         """Active road users in lane coordinates."""

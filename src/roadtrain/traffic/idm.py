@@ -4,8 +4,8 @@ Flow Dynamics*, Springer 2013, ch. 11.3).
 ``a_IDM = a [1 - (v/v0)^delta - (s*(v, dv)/s)^2]`` with the desired gap
 ``s* = s0 + max(0, v T + v dv / (2 sqrt(a b)))`` (eq. 11.17-11.18), ``s`` the bumper-to-bumper gap
 and ``dv = v - v_leader`` the approach rate. The formula is written once, with numpy operations
-that work on scalars and arrays alike, and compiled by numba for the traffic kernel from this same
-function, so the kernel and the public function cannot disagree.
+that work on scalars and arrays alike, and compiled by numba for the traffic kernels from these same
+functions, so the kernels and the public function cannot disagree.
 """
 
 from __future__ import annotations
@@ -17,7 +17,15 @@ from numpy.typing import ArrayLike, NDArray
 
 from roadtrain.quantities import check_positive, quantity
 
-__all__ = ["IDMParameters", "idm_acceleration", "idm_equilibrium_gap", "idm_formula"]
+__all__ = [
+    "IDMParameters",
+    "idm_acceleration",
+    "idm_equilibrium_gap",
+    "idm_formula",
+    "idm_braking_scale",
+    "idm_free_term",
+    "idm_given_free_term",
+]
 
 FloatArray = NDArray[np.float64]
 
@@ -61,10 +69,36 @@ class IDMParameters:
             check_positive(name, getattr(self, name))
 
 
+def idm_free_term(v, v0, delta):  # type: ignore[no-untyped-def]
+    """The free-road term ``(v/v0)^delta`` [-] of the IDM (eq. 11.17).
+
+    It depends on the driver and its own speed only, so the traffic kernel computes it once per
+    road user and step and reuses it for every leader it asks about (car following and MOBIL).
+    """
+    return (v / v0) ** delta
+
+
+def idm_braking_scale(a, b):  # type: ignore[no-untyped-def]
+    """``2 sqrt(a b)`` [m/s^2] of the desired gap (eq. 11.18); a driver constant."""
+    return 2.0 * np.sqrt(a * b)
+
+
+def idm_given_free_term(v, gap, dv, free, t_headway, s0, a, scale):  # type: ignore[no-untyped-def]
+    """IDM acceleration [m/s^2] given the free-road term ``free = (v/v0)^delta`` and the
+    braking scale ``scale = 2 sqrt(a b)`` (eq. 11.17-11.18)."""
+    s_star = s0 + np.maximum(0.0, v * t_headway + v * dv / scale)
+    return a * (1.0 - free - (s_star / gap) ** 2)
+
+
 def idm_formula(v, gap, dv, v0, t_headway, s0, a, b, delta):  # type: ignore[no-untyped-def]
-    """IDM acceleration, the one source for numpy and numba (see the module docstring)."""
-    s_star = s0 + np.maximum(0.0, v * t_headway + v * dv / (2.0 * np.sqrt(a * b)))
-    return a * (1.0 - (v / v0) ** delta - (s_star / gap) ** 2)
+    """IDM acceleration, the one source for numpy and numba (see the module docstring).
+
+    Composed of :func:`idm_free_term`, :func:`idm_braking_scale` and
+    :func:`idm_given_free_term`, which the kernels compile (the same floating-point operations in
+    the same order, so the results are identical).
+    """
+    free = idm_free_term(v, v0, delta)
+    return idm_given_free_term(v, gap, dv, free, t_headway, s0, a, idm_braking_scale(a, b))
 
 
 def idm_acceleration(

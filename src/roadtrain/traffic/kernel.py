@@ -1,11 +1,16 @@
 """The compiled step of the emulated traffic: neighbours, IDM, MOBIL, lane changes, integration.
 
-One ``numba.njit`` function advances every road user by one time step in lane coordinates
-(station of the front bumper, lane index counted from the right, lane-change progress). Obstacles
-(the subject vehicle's unit boxes) take part in the neighbour search but are not moved. The
-neighbour search sorts the entities by station once per step and looks up each one's leader and
-follower in its lane lists (O((n + m) log(n + m)) per step; the all-pairs search it replaces is
-kept as the reference, :func:`neighbours_all_pairs`).
+One ``numba.njit`` function advances every road user by one or more time steps in lane
+coordinates (station of the front bumper, lane index counted from the right, lane-change
+progress). Obstacles (the subject vehicle's unit boxes) take part in the neighbour search but are
+not moved. The neighbour search (:mod:`roadtrain.traffic.neighbours`) keeps the entities' order by
+station from step to step and looks up each one's leader and follower in its lane lists; the
+all-pairs search it replaces is kept as the reference.
+
+The IDM's free-road term ``(v/v0)^delta`` depends only on a road user's own speed, so it is computed
+once per road user and step and reused for every leader asked about (car following and MOBIL);
+the operations are those of :func:`roadtrain.traffic.idm.idm_formula`, so the accelerations are
+identical.
 
 Integration is the ballistic scheme of Treiber and Kanagaraj (2015, Physica A 419, eq. 8): positions
 advance with ``v dt + a dt^2 / 2`` and a vehicle that would reverse stops where its speed reaches 0.
@@ -17,7 +22,14 @@ import numpy as np
 from numpy.typing import NDArray
 
 from roadtrain.jit import njit
-from roadtrain.traffic.idm import idm_formula
+from roadtrain.traffic.idm import idm_braking_scale, idm_free_term, idm_given_free_term
+from roadtrain.traffic.neighbours import (
+    lane_index,
+    lane_lists,
+    neighbours_all_pairs,
+    neighbours_sorted,
+    sort_by_station,
+)
 
 __all__ = [
     "step_kernel",
@@ -34,277 +46,53 @@ IntArray = NDArray[np.int64]
 #: Gap used for "no leader" [m]: far enough for the IDM interaction term to vanish.
 FAR = 1.0e9
 
-_idm = njit(inline="always")(idm_formula)
+_free = njit(inline="always", error_model="numpy")(idm_free_term)
+_scale = njit(inline="always", error_model="numpy")(idm_braking_scale)
+_idm = njit(inline="always", error_model="numpy")(idm_given_free_term)
 
 # Parameter columns (roadtrain.traffic.population.PARAMETER_COLUMNS).
 V0, TH, S0, AMAX, B, DELTA, POL, ATH, BSAFE, BIAS, DUR = range(11)
 
 
-@njit(inline="always")
-def _acc(p: FloatArray, i: int, v: float, gap: float, v_lead: float) -> float:
+@njit(inline="always", error_model="numpy")
+def _acc(
+    th: float,
+    s0: float,
+    amax: float,
+    scale: float,
+    v: float,
+    gap: float,
+    v_lead: float,
+    free: float,
+) -> float:
+    """IDM acceleration [m/s^2] of a driver (time headway ``th`` [s], minimum gap ``s0`` [m],
+    maximum acceleration ``amax`` [m/s^2], braking scale ``scale`` [m/s^2],
+    :func:`idm_braking_scale`) at speed ``v`` [m/s] behind a leader ``gap`` [m] ahead at
+    ``v_lead`` [m/s]; ``free`` is its free-road term at ``v`` (:func:`idm_free_term`).
+    Scalars only: array arguments would cost reference counting on every call."""
     if gap <= 1e-3:
         gap = 1e-3
-    return _idm(v, gap, v - v_lead, p[i, V0], p[i, TH], p[i, S0], p[i, AMAX], p[i, B], p[i, DELTA])
+    return _idm(v, gap, v - v_lead, free, th, s0, amax, scale)
 
 
-@njit(inline="always")
-def _car_following(
-    i: int,
-    n: int,
-    v: FloatArray,
-    p: FloatArray,
-    base: int,
-    target_lane: int,
-    lead: IntArray,
-    lead_ds: FloatArray,
-    length: FloatArray,
-    o_len: FloatArray,
-    o_v: FloatArray,
-) -> float:
-    """IDM acceleration of road user ``i`` [m/s^2]: free road, then the leader in its own lane
-    (k = 1) and, while changing, the leader in the target lane too; the stricter one wins."""
-    a_now = _idm(v[i], FAR, 0.0, p[i, V0], p[i, TH], p[i, S0], p[i, AMAX], p[i, B],
-                 p[i, DELTA])  # fmt: skip
-    for k in (1, target_lane - base):
-        j = lead[k]
-        if j >= 0:
-            lj = length[j] if j < n else o_len[j - n]
-            vj = v[j] if j < n else o_v[j - n]
-            a_k = _acc(p, i, v[i], lead_ds[k] - lj, vj)
-            if a_k < a_now:
-                a_now = a_k
-    return a_now
-
-
-@njit
-def neighbours_all_pairs(
-    i: int,
-    s: FloatArray,
-    lane: NDArray[np.int64],
-    target: NDArray[np.int64],
-    active: NDArray[np.bool_],
-    o_s: FloatArray,
-    o_lo: NDArray[np.int64],
-    o_hi: NDArray[np.int64],
-    ring: float,
-    base: int,
-    lead: NDArray[np.int64],
-    lead_ds: FloatArray,
-    foll: NDArray[np.int64],
-    foll_ds: FloatArray,
-) -> None:
-    """Nearest entity ahead and behind ``i`` in lanes ``base .. base + 2`` (index -1: none).
-
-    Entities ``j < n`` are road users, ``j >= n`` obstacles ``j - n``; ``ds`` compares fronts.
-    The reference search over all pairs, O(n (n + m)) per step; the kernels use the lane-sorted
-    search (:func:`lane_index`, :func:`neighbours_sorted`), which gives the same result.
-    """
-    n = s.shape[0]
-    m = o_s.shape[0]
-    for k in range(3):
-        lead[k] = -1
-        foll[k] = -1
-        lead_ds[k] = np.inf
-        foll_ds[k] = -np.inf
-    for j in range(n + m):
-        if j == i:
-            continue
-        if j < n:
-            if not active[j]:
-                continue
-            sj = s[j]
-            lo = min(lane[j], target[j])
-            hi = max(lane[j], target[j])
-        else:
-            sj = o_s[j - n]
-            lo = o_lo[j - n]
-            hi = o_hi[j - n]
-        ds = sj - s[i]
-        if ring > 0.0:
-            if ds > 0.5 * ring:
-                ds -= ring
-            elif ds <= -0.5 * ring:
-                ds += ring
-        ahead = ds > 0.0 or (ds == 0.0 and j > i)
-        for k in range(3):
-            ln = base + k
-            if ln < lo or ln > hi:
-                continue
-            if ahead:
-                if ds < lead_ds[k]:
-                    lead_ds[k] = ds
-                    lead[k] = j
-            elif ds > foll_ds[k]:
-                foll_ds[k] = ds
-                foll[k] = j
-
-
-@njit(inline="always")
-def _gap(sj: float, si: float, ring: float) -> float:
-    """Front-to-front distance ``sj - si`` [m], wrapped to ``(-ring/2, ring/2]`` on a ring."""
-    ds = sj - si
-    if ring > 0.0:
-        if ds > 0.5 * ring:
-            ds -= ring
-        elif ds <= -0.5 * ring:
-            ds += ring
-    return ds
-
-
-@njit
-def lane_index(
-    s: FloatArray,
-    lane: IntArray,
-    target: IntArray,
-    active: NDArray[np.bool_],
-    o_s: FloatArray,
-    o_lo: IntArray,
-    o_hi: IntArray,
-) -> tuple[IntArray, IntArray, IntArray, IntArray]:
-    """Entities of every lane sorted by station, for :func:`neighbours_sorted` (once per step).
-
-    Returns ``rank`` (position of each entity in the stable sort by station, so equal stations
-    keep the index order), ``members[slot, :count[slot]]`` (the entities touching lane
-    ``slot - 1``, in rank order), ``count`` and ``upto[slot, r]``, the number of members of the
-    slot of rank at most ``r`` (so an entity's place in any lane is a look-up). Slots
-    cover lanes -1 .. (highest lane or target of an active road user) + 1, the lanes any search
-    asks for; obstacles are clipped to them.
-    """
-    n = s.shape[0]
-    m = o_s.shape[0]
-    top = 0
-    for i in range(n):
+@njit(error_model="numpy")
+def _free_terms(v: FloatArray, p: FloatArray, active: NDArray[np.bool_], out: FloatArray) -> None:
+    """Free-road term of every active road user at its current speed, into ``out``."""
+    for i in range(v.shape[0]):
         if active[i]:
-            top = max(top, lane[i], target[i])
-    n_slots = top + 3  # lanes -1 .. top + 1
-    stations = np.empty(n + m)
-    stations[:n] = s
-    stations[n:] = o_s
-    order = np.argsort(stations, kind="mergesort")
-    rank = np.empty(n + m, dtype=np.int64)
-    members = np.empty((n_slots, n + m), dtype=np.int64)
-    count = np.zeros(n_slots, dtype=np.int64)
-    # upto[slot, r]: members of the slot with rank <= r (position lookup without a search)
-    upto = np.empty((n_slots, n + m), dtype=np.int64)
-    for r in range(n + m):
-        j = order[r]
-        rank[j] = r
-        lo = 0
-        hi = -1
-        if j < n:
-            if active[j]:
-                lo = min(lane[j], target[j])
-                hi = max(lane[j], target[j])
-        else:
-            lo = o_lo[j - n]
-            hi = o_hi[j - n]
-        lo = max(lo, -1)
-        hi = min(hi, top + 1)
-        for ln in range(lo, hi + 1):
-            slot = ln + 1
-            members[slot, count[slot]] = j
-            count[slot] += 1
-        for slot in range(n_slots):
-            upto[slot, r] = count[slot]
-    return rank, members, count, upto
+            out[i] = _free(v[i], p[i, V0], p[i, DELTA])
 
 
-@njit(inline="always")
-def neighbours_sorted(
-    i: int,
-    s: FloatArray,
-    o_s: FloatArray,
-    ring: float,
-    base: int,
-    rank: IntArray,
-    members: IntArray,
-    count: IntArray,
-    upto: IntArray,
-    lead: IntArray,
-    lead_ds: FloatArray,
-    foll: IntArray,
-    foll_ds: FloatArray,
-) -> None:
-    """As :func:`neighbours_all_pairs`, from the lane lists of :func:`lane_index`.
-
-    In each lane the leader is the next entity after ``i`` in station order (cyclically on a
-    ring, if within half the ring) and the follower the previous one; the place of ``i`` in each
-    lane list is looked up in ``upto``, so the cost per lane is O(1) instead of O(n). Entities at
-    exactly the same gap are resolved to the lowest index, as the all-pairs search does.
-    """
-    n = s.shape[0]
-    si = s[i]
-    ri = rank[i]
-    for k in range(3):
-        lead[k] = -1
-        foll[k] = -1
-        lead_ds[k] = np.inf
-        foll_ds[k] = -np.inf
-        slot = base + k + 1
-        if slot < 0 or slot >= count.shape[0]:
-            continue
-        c = count[slot]
-        if c == 0:
-            continue
-        # first position whose rank exceeds i's
-        lo_ = upto[slot, ri]
-        # leader: the successor (cyclic on a ring), then equal gaps for the lowest index
-        p = lo_
-        for step in range(c):
-            if p >= c:
-                if ring <= 0.0:
-                    break
-                p -= c
-            j = members[slot, p]
-            if j == i:
-                break
-            sj = s[j] if j < n else o_s[j - n]
-            ds = _gap(sj, si, ring)
-            ahead = ds > 0.0 or (ds == 0.0 and j > i)
-            if not ahead:
-                break
-            if step == 0:
-                lead[k] = j
-                lead_ds[k] = ds
-            elif ds == lead_ds[k]:
-                if j < lead[k]:
-                    lead[k] = j
-            else:
-                break
-            p += 1
-        # follower: the predecessor (skipping i), then equal gaps for the lowest index
-        p = lo_ - 1
-        first = True
-        for _ in range(c):
-            if p < 0:
-                if ring <= 0.0:
-                    break
-                p += c
-            j = members[slot, p]
-            if j == i:
-                p -= 1
-                if first:
-                    continue
-                break
-            sj = s[j] if j < n else o_s[j - n]
-            ds = _gap(sj, si, ring)
-            ahead = ds > 0.0 or (ds == 0.0 and j > i)
-            if ahead:
-                break
-            if first:
-                foll[k] = j
-                foll_ds[k] = ds
-                first = False
-            elif ds == foll_ds[k]:
-                if j < foll[k]:
-                    foll[k] = j
-            else:
-                break
-            p -= 1
+@njit(error_model="numpy")
+def _scales(p: FloatArray, out: FloatArray) -> None:
+    """Braking scale of every driver, into ``out``."""
+    for i in range(p.shape[0]):
+        out[i] = _scale(p[i, AMAX], p[i, B])
 
 
-@njit
+@njit(error_model="numpy")
 def step_kernel(
+    n_steps: int,
     dt: float,
     n_lanes: int,
     ring: float,
@@ -330,11 +118,14 @@ def step_kernel(
     max_deceleration: float,
     min_cooldown: float,
     all_pairs: bool,
+    order: IntArray,
 ) -> None:
-    """Advance all road users by ``dt`` [s] in place.
+    """Advance all road users by ``n_steps`` steps of ``dt`` [s] in place.
 
     Parameters
     ----------
+    n_steps
+        Number of steps (the obstacles stay where they are throughout).
     dt
         Time step [s].
     n_lanes
@@ -369,16 +160,85 @@ def step_kernel(
     all_pairs
         Use the reference all-pairs neighbour search instead of the lane-sorted one (same
         result, O(n^2); for tests).
+    order
+        The road users and obstacles (index ``n + k`` for obstacle ``k``) in any order, ideally
+        the previous step's order by station; sorted by station in place (length ``n + m``).
     """
     n = s.shape[0]
+    m = o_s.shape[0]
     lead = np.empty(3, dtype=np.int64)
     foll = np.empty(3, dtype=np.int64)
     lead_ds = np.empty(3)
     foll_ds = np.empty(3)
     new_acc = np.zeros(n)
     new_target = target.copy()
-    rank, members, count, upto = lane_index(s, lane, target, active, o_s, o_lo, o_hi)
+    stations = np.empty(n + m)
+    free = np.empty(n)
+    scale = np.empty(n)
+    _scales(p, scale)
+    o_free = np.empty(m)
+    for k in range(m):  # obstacles do not move during the call
+        o_free[k] = _free(o_v[k], o_p[0, V0], o_p[0, DELTA])
+    o_scale = _scale(o_p[0, AMAX], o_p[0, B])
+    for _ in range(n_steps):
+        stations[:n] = s
+        stations[n:] = o_s
+        sort_by_station(stations, order)
+        rank, members, count, upto = lane_lists(order, n, lane, target, active, o_lo, o_hi)
+        _free_terms(v, p, active, free)
+        for i in range(n):
+            new_target[i] = target[i]
+        _step(dt, n_lanes, ring, road_end, s, v, acc, lane, target, progress, cooldown, length,
+              p, active, mobil_on, acc_cap, o_s, o_len, o_v, o_lo, o_hi, o_p, max_deceleration,
+              min_cooldown, all_pairs, rank, members, count, upto, free, scale, o_free, o_scale,
+              lead, lead_ds, foll, foll_ds, new_acc, new_target)  # fmt: skip
 
+
+@njit(error_model="numpy")
+def _step(
+    dt: float,
+    n_lanes: int,
+    ring: float,
+    road_end: float,
+    s: FloatArray,
+    v: FloatArray,
+    acc: FloatArray,
+    lane: NDArray[np.int64],
+    target: NDArray[np.int64],
+    progress: FloatArray,
+    cooldown: FloatArray,
+    length: FloatArray,
+    p: FloatArray,
+    active: NDArray[np.bool_],
+    mobil_on: NDArray[np.bool_],
+    acc_cap: FloatArray,
+    o_s: FloatArray,
+    o_len: FloatArray,
+    o_v: FloatArray,
+    o_lo: NDArray[np.int64],
+    o_hi: NDArray[np.int64],
+    o_p: FloatArray,
+    max_deceleration: float,
+    min_cooldown: float,
+    all_pairs: bool,
+    rank: IntArray,
+    members: IntArray,
+    count: IntArray,
+    upto: IntArray,
+    free: FloatArray,
+    scale: FloatArray,
+    o_free: FloatArray,
+    o_scale: float,
+    lead: IntArray,
+    lead_ds: FloatArray,
+    foll: IntArray,
+    foll_ds: FloatArray,
+    new_acc: FloatArray,
+    new_target: IntArray,
+) -> None:
+    """One step of :func:`step_kernel`, given the lane lists and free-road terms of this step
+    and the drivers' braking scales."""
+    n = s.shape[0]
     for i in range(n):
         if not active[i]:
             continue
@@ -389,7 +249,23 @@ def step_kernel(
         else:
             neighbours_sorted(i, s, o_s, ring, base, rank, members, count, upto,
                               lead, lead_ds, foll, foll_ds)  # fmt: skip
-        a_now = _car_following(i, n, v, p, base, target[i], lead, lead_ds, length, o_len, o_v)
+        # --- IDM: free road, the leader in the own lane (k = 1) and, while changing, the leader
+        # in the target lane too; the stricter one wins
+        f_i = free[i]
+        th_i, s0_i, am_i, sc_i = p[i, TH], p[i, S0], p[i, AMAX], scale[i]
+        a_free = _idm(v[i], FAR, 0.0, f_i, th_i, s0_i, am_i, sc_i)
+        a_now = a_free
+        k_target = target[i] - base
+        for k in (1, k_target):
+            j = lead[k]
+            if j >= 0:
+                lj = length[j] if j < n else o_len[j - n]
+                vj = v[j] if j < n else o_v[j - n]
+                a_k = _acc(th_i, s0_i, am_i, sc_i, v[i], lead_ds[k] - lj, vj, f_i)
+                if a_k < a_now:
+                    a_now = a_k
+            if k_target == 1:
+                break  # not changing lanes: the target lane is the own lane
         a_i = min(a_now, acc_cap[i])
         new_acc[i] = max(a_i, -max_deceleration)
 
@@ -408,11 +284,12 @@ def step_kernel(
                 gn = lead_ds[1] - foll_ds[1] - (length[jl] if jl < n else o_len[jl - n])
                 vl = v[jl] if jl < n else o_v[jl - n]
             if o < n:
-                a_o = _acc(p, o, v[o], go, v[i])
-                a_o_new = _acc(p, o, v[o], gn, vl)
+                th, s0, am, sc, vo, fo = p[o, TH], p[o, S0], p[o, AMAX], scale[o], v[o], free[o]
             else:
-                a_o = _acc(o_p, 0, o_v[o - n], go, v[i])
-                a_o_new = _acc(o_p, 0, o_v[o - n], gn, vl)
+                th, s0, am, sc = o_p[0, TH], o_p[0, S0], o_p[0, AMAX], o_scale
+                vo, fo = o_v[o - n], o_free[o - n]
+            a_o = _acc(th, s0, am, sc, vo, go, v[i], fo)
+            a_o_new = _acc(th, s0, am, sc, vo, gn, vl, fo)
             da_old = a_o_new - a_o
         best = 0.0
         best_lane = lane[i]
@@ -429,7 +306,9 @@ def step_kernel(
                 v_lead = v[jl] if jl < n else o_v[jl - n]
                 if gap_lead <= 0.0:
                     continue
-            a_self = _acc(p, i, v[i], gap_lead, v_lead)
+                a_self = _acc(th_i, s0_i, am_i, sc_i, v[i], gap_lead, v_lead, f_i)
+            else:
+                a_self = a_free  # the same arguments: free road, no approach rate
             da_new = 0.0
             if jf >= 0:
                 gap_f = -foll_ds[k] - length[i]
@@ -437,11 +316,13 @@ def step_kernel(
                     continue
                 gap_f_now = gap_f + length[i] + gap_lead if jl >= 0 else FAR
                 if jf < n:
-                    a_n_new = _acc(p, jf, v[jf], gap_f, v[i])
-                    a_n = _acc(p, jf, v[jf], gap_f_now, v_lead)
+                    th, s0, am, sc = p[jf, TH], p[jf, S0], p[jf, AMAX], scale[jf]
+                    vf, ff = v[jf], free[jf]
                 else:
-                    a_n_new = _acc(o_p, 0, o_v[jf - n], gap_f, v[i])
-                    a_n = _acc(o_p, 0, o_v[jf - n], gap_f_now, v_lead)
+                    th, s0, am, sc = o_p[0, TH], o_p[0, S0], o_p[0, AMAX], o_scale
+                    vf, ff = o_v[jf - n], o_free[jf - n]
+                a_n_new = _acc(th, s0, am, sc, vf, gap_f, v[i], ff)
+                a_n = _acc(th, s0, am, sc, vf, gap_f_now, v_lead, ff)
                 if a_n_new < -p[i, BSAFE]:
                     continue  # safety criterion
                 da_new = a_n_new - a_n
@@ -484,7 +365,7 @@ def step_kernel(
             cooldown[i] += dt
 
 
-@njit
+@njit(error_model="numpy")
 def idm_rollout_kernel(
     dt: float,
     steps: int,
@@ -520,10 +401,22 @@ def idm_rollout_kernel(
     lead_ds = np.empty(3)
     foll_ds = np.empty(3)
     a = np.zeros(n)
+    free = np.empty(n)
+    scale = np.empty(n)
+    _scales(p, scale)
+    stations = np.empty(n + m)
+    order = np.arange(n + m)
     s_out[:, 0] = s
     v_out[:, 0] = v
     for step in range(steps):
-        rank, members, count, upto = lane_index(s, lane, target, active, o_s, o_lo, o_hi)
+        stations[:n] = s
+        stations[n:] = o_s
+        if step == 0:
+            order = np.argsort(stations, kind="mergesort")
+        else:
+            sort_by_station(stations, order)
+        rank, members, count, upto = lane_lists(order, n, lane, target, active, o_lo, o_hi)
+        _free_terms(v, p, active, free)
         for i in range(n):
             if not active[i]:
                 a[i] = 0.0
@@ -531,7 +424,21 @@ def idm_rollout_kernel(
             base = lane[i] - 1
             neighbours_sorted(i, s, o_s, ring, base, rank, members, count, upto,
                               lead, lead_ds, foll, foll_ds)  # fmt: skip
-            a_now = _car_following(i, n, v, p, base, target[i], lead, lead_ds, length, o_len, o_v)
+            # IDM as in step_kernel: free road, own leader, target-lane leader while changing
+            f_i = free[i]
+            th_i, s0_i, am_i, sc_i = p[i, TH], p[i, S0], p[i, AMAX], scale[i]
+            a_now = _idm(v[i], FAR, 0.0, f_i, th_i, s0_i, am_i, sc_i)
+            k_target = target[i] - base
+            for k in (1, k_target):
+                j = lead[k]
+                if j >= 0:
+                    lj = length[j] if j < n else o_len[j - n]
+                    vj = v[j] if j < n else o_v[j - n]
+                    a_k = _acc(th_i, s0_i, am_i, sc_i, v[i], lead_ds[k] - lj, vj, f_i)
+                    if a_k < a_now:
+                        a_now = a_k
+                if k_target == 1:
+                    break
             a[i] = max(a_now, -max_deceleration)
         for i in range(n):
             v_new = v[i] + a[i] * dt

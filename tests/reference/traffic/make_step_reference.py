@@ -43,8 +43,9 @@ def open_scene() -> tuple[EmulatedTraffic, object]:
     road = highway(3, seed=2, length=6000.0)
     events = [
         CutIn(start_time=5.0),
-        HardBraking(start_time=30.0, deceleration=4.0, duration=3.0,
-                    spawn_lead=SpawnedLead(gap=60.0)),  # fmt: skip
+        HardBraking(
+            start_time=30.0, deceleration=4.0, duration=3.0, spawn_lead=SpawnedLead(gap=60.0)
+        ),  # fmt: skip
         SlowVehicle(start_time=10.0, gap=120.0, speed=18.0, lane_offset=1),
         FastApproach(start_time=15.0, distance=60.0, speed_difference=8.0, side=Side.LEFT),
         BlindSpotCar(start_time=40.0, side=Side.LEFT, unit=-1, offset=0.0, duration=8.0),
