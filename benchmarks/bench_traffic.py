@@ -1,7 +1,8 @@
 """Benchmark: built-in traffic emulation vs highway-env, 50 vehicles, 4-lane 5 km highway.
 
 Run ``python benchmarks/bench_traffic.py``. Prints steps per second of
-:class:`roadtrain.traffic.EmulatedTraffic` (target >= 2000) and, in the same run, of highway-env's
+:class:`roadtrain.traffic.EmulatedTraffic` (target >= 2000), the scaling of the neighbour search
+to 1000 vehicles on a ring (target >= 2000 steps/s at 1000) and, in the same run, of highway-env's
 ``highway-v0`` with 50 vehicles, four lanes, no rendering and the same 0.1 s step (simulation and
 policy frequency 10 Hz), and the ratio (target >= 50x). highway-env is skipped with a message if
 it is not installed (``pip install highway-env``).
@@ -10,6 +11,7 @@ it is not installed (``pip install highway-env``).
 from __future__ import annotations
 
 import argparse
+import os
 import time
 
 import numpy as np
@@ -49,28 +51,33 @@ def bench_emulation(steps: int, with_subject: bool) -> tuple[float, float]:
 
 def bench_scaling(
     sizes: tuple[int, ...], steps: int, rounds: int = 5
-) -> dict[int, tuple[float, float]]:
-    """Median steps per second of the lane-sorted and the all-pairs neighbour search per size.
+) -> dict[int, tuple[float, float, float]]:
+    """Median steps per second per size: lane-sorted search through ``run`` (one compiled call
+    for all steps), the same through one ``step`` call per step, and the all-pairs search.
 
-    The two searches give the same trajectories (tests); rounds are interleaved, so load from
-    other processes hits both alike.
+    The searches give the same trajectories (tests); rounds are interleaved, so load from other
+    processes hits all alike.
     """
     figures = {}
     for n in sizes:
         length = max(5000.0, 40.0 * n)
         road = highway(4, seed=1, length=length)
-        rates: dict[bool, list[float]] = {False: [], True: []}
+        rates: dict[str, list[float]] = {"run": [], "step": [], "pairs": []}
         for _ in range(rounds):
-            for all_pairs in (False, True):
+            for kind in rates:
                 population = random_population(road, n, 7)
                 tr = EmulatedTraffic(road, population, dt=DT, boundary=Boundary.RING)
-                tr._all_pairs = all_pairs
+                tr._all_pairs = kind == "pairs"
                 tr.run(5)  # compile / warm up
-                n_steps = max(steps * 50 // n, 20) if all_pairs else max(steps * 50 // n, 50)
+                n_steps = max(steps * 50 // n, 20) if kind == "pairs" else max(steps * 50 // n, 50)
                 t0 = time.perf_counter()
-                tr.run(n_steps)
-                rates[all_pairs].append(n_steps / (time.perf_counter() - t0))
-        figures[n] = (float(np.median(rates[False])), float(np.median(rates[True])))
+                if kind == "step":
+                    for _ in range(n_steps):
+                        tr.step()
+                else:
+                    tr.run(n_steps)
+                rates[kind].append(n_steps / (time.perf_counter() - t0))
+        figures[n] = tuple(float(np.median(rates[k])) for k in ("run", "step", "pairs"))
     return figures
 
 
@@ -121,12 +128,14 @@ def main() -> None:
     print(f"  step + subject LVC (4 box): {rate_s:10.0f} steps/s")
     print(f"  step + object list        : {rate_obj:10.0f} steps/s")
     print("  neighbour search, ring road, 4 lanes (medians of interleaved rounds):")
-    for n, (fast, pairs) in bench_scaling((50, 200, 1000), args.steps // 10).items():
+    for n, (fast, single, pairs) in bench_scaling((50, 200, 1000), args.steps // 10).items():
         print(
             f"    {n:5d} vehicles: lane-sorted {fast:9.0f} steps/s "
-            f"({1e6 / (fast * n):5.2f} us/vehicle-step), all pairs {pairs:9.0f} steps/s "
-            f"-> {fast / pairs:5.1f}x" + ("  (target >= 2000 steps/s)" if n == 1000 else "")
+            f"({1e6 / (fast * n):5.2f} us/vehicle-step; {single:7.0f} one step() a step), "
+            f"all pairs {pairs:7.0f} steps/s -> {fast / pairs:5.1f}x"
+            + ("  (target >= 2000 steps/s)" if n == 1000 else "")
         )
+    print(f"  load average (1 min) {os.getloadavg()[0]:.2f} on {os.cpu_count()} cores")
     hw = bench_highway_env(args.hw_steps)
     if hw is not None:
         print(f"  highway-env               : {hw:10.1f} steps/s")

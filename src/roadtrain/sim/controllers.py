@@ -169,7 +169,7 @@ class InLoopController(Protocol):
 
 
 # --- the one force allocation ---------------------------------------------------------------
-@njit(inline="always")
+@njit(inline="always", error_model="numpy")
 def add_allocated_force(u, first, n_axles, force, params, weights_at):  # type: ignore[no-untyped-def]
     """Add a longitudinal force demand ``force`` [N] to the axle force inputs
     ``u[first : first + n_axles]``: ``force * w_k`` with the drive weights
@@ -211,12 +211,12 @@ def acceleration_force(system: System, acceleration: np.ndarray) -> np.ndarray:
 
 
 # --- speed hold -------------------------------------------------------------------------------
-@njit(inline="always")
+@njit(inline="always", error_model="numpy")
 def _speed_hold_force(vx, integral, target, kp, ki, mass, constant, drag):  # type: ignore[no-untyped-def]
     return mass * kp * (target - vx) + mass * ki * integral + constant + drag * vx * abs(vx)
 
 
-@njit(inline="always")
+@njit(inline="always", error_model="numpy")
 def _integrate_error(t, vx, target, state, at):  # type: ignore[no-untyped-def]
     # state[at]: integral of the speed error; state[at + 1]: time of the last update (NaN: none)
     if state[at + 1] == state[at + 1]:
@@ -224,9 +224,17 @@ def _integrate_error(t, vx, target, state, at):  # type: ignore[no-untyped-def]
     state[at + 1] = t
 
 
-@njit
+@njit(error_model="numpy")
 def tabulated_output(t, x, params, state, u):  # type: ignore[no-untyped-def]
-    """Interpolate the table at ``t`` into ``u`` and add the speed-hold forces."""
+    """Interpolate the table at ``t`` into ``u`` and add the speed-hold forces.
+
+    Called at every Runge-Kutta stage, so it is written to need no reference counting: no
+    exception paths (``error_model="numpy"``; every divisor is a positive time step of the
+    table) and every array argument kept alive to the end (the last line), so that numba's
+    reference-count pruning removes the increment/decrement pair of each argument (it cannot
+    when an array's last use differs between branches). With them, the atomic counting took
+    ~13 % of the A-double kernel.
+    """
     n_times = int(params[T_N_TIMES])
     n_inputs = int(params[T_N_INPUTS])
     n_axles = int(params[T_N_AXLES])
@@ -267,13 +275,15 @@ def tabulated_output(t, x, params, state, u):  # type: ignore[no-untyped-def]
             params[T_DRAG],
         )
         add_allocated_force(u, int(params[T_FIRST_FX]), n_axles, force, params, HEADER)
+    x, params, state, u = x, params, state, u  # keep alive: no reference counting per call
 
 
-@njit
+@njit(error_model="numpy")
 def tabulated_update(t, x, params, state):  # type: ignore[no-untyped-def]
     """Advance the speed hold's integral of the speed error (if it has integral action)."""
     if params[T_HOLD] > 0.0 and params[T_INTEGRAL_GAIN] > 0.0:
         _integrate_error(t, x[int(params[T_SPEED_STATE])], params[T_TARGET], state, 0)
+    x, params, state = x, params, state  # keep alive (see tabulated_output)
 
 
 @njit

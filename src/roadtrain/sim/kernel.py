@@ -105,11 +105,13 @@ _HOLD_BLOCK = """\
             for j in range(nq, nx):
                 x[j] = 0.0
             output(t, x, ctrl_params, ctrl_state, u)
-            us[step] = u
+            for j in range(n_inputs):
+                us[step, j] = u[j]
             if recording:
                 record(step, x, u, unit_real, unit_int, axle_real, axle_int, tyre_params,
                        scalars, unit_out, axle_out, fast, fast_q, b1, units, axles, poses)
-            xs[step + 1] = x
+            for j in range(nx):
+                xs[step + 1, j] = x[j]
             continue
 """
 
@@ -125,14 +127,17 @@ STABILITY_FACTOR = 1.5
 SMALLEST_NORMAL = 2.2250738585072014e-308
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, error_model="numpy")
 def substeps(x, nq, dt, tau_per_speed, v_eps, base_substeps):
+    # called every step: no exception path and x alive to the end, so that numba needs no
+    # reference counting (atomic increments) for it
     n = base_substeps
     if tau_per_speed > 0.0 and nq < x.shape[0]:
         speed = max(abs(x[nq]), v_eps)
         need = int(np.ceil(dt / (STABILITY_FACTOR * tau_per_speed * speed)))
         if need > n:
             n = need
+    x = x
     return n
 
 
@@ -163,7 +168,8 @@ def run(x0, t0, dt, n_steps, nq, base_substeps, tau_per_speed, v_eps, ctrl_param
         t = t0 + step * dt
         update(t, x, ctrl_params, ctrl_state)
         output(t, x, ctrl_params, ctrl_state, u)
-        us[step] = u
+        for j in range(n_inputs):  # element-wise: a row view would cost reference counting
+            us[step, j] = u[j]
 {hold_block}        k1 = b1
         if recording:
             # same (x, u) as the first stage of the first sub-step: reuse its dx/dt
@@ -203,7 +209,7 @@ def run(x0, t0, dt, n_steps, nq, base_substeps, tau_per_speed, v_eps, ctrl_param
                 x[j] = 0.0
             elif not np.isfinite(xj) or abs(xj) > 1e12:
                 finite = False
-        xs[step + 1] = x
+            xs[step + 1, j] = x[j]
         if not finite:
             for rest in range(step + 1, n_steps + 1):
                 xs[rest] = np.nan
