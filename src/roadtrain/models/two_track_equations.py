@@ -557,8 +557,12 @@ def two_track_history(
     out = zeros2(n_t, n_axles * WHEEL_OUT_SIZE + n * ROLL_OUT_SIZE)
     unit_out = zeros2(n, UNIT_OUT_SIZE)
     axle_out = zeros2(n_axles, AXLE_OUT_SIZE)
-    wheel_out = zeros2(n_axles, WHEEL_OUT_SIZE)
-    roll_out = zeros2(n, ROLL_OUT_SIZE)
+    # the wheel and roll buffers are views of one scratch matrix, as in two_track_dynamics: the
+    # same argument types, so numba compiles two_track_core once for the kernel and this history
+    # (separate C-contiguous buffers would be a second signature, a second ~20 s compilation)
+    scratch = zeros2(n_axles + n, WHEEL_OUT_SIZE)
+    wheel_out = scratch[:n_axles, :]
+    roll_out = scratch[n_axles:, :ROLL_OUT_SIZE]
     for t in range(n_t):
         two_track_core(
             xs[t],

@@ -32,6 +32,7 @@ from roadtrain.models.channels import build_channels
 from roadtrain.models.one_track_equations import AXLE_OUT_SIZE, UNIT_OUT_SIZE, unit_poses
 from roadtrain.pbs.common import ManoeuvreFailed
 from roadtrain.sim import SimulationResult
+from roadtrain.sim.bound_rhs import bound_dynamics
 
 __all__ = ["KINEMATIC_ERROR", "LOW_SPEED", "LowSpeedModel", "MarchCase", "march", "march_many"]
 
@@ -161,7 +162,7 @@ def march_many(
         if (other.n_units, other.n_steer, other.n_axles, c.model.nq) != (n, n_steer, n_axles, nq):
             raise ValueError("march_many needs models of one structure")
     arrays = [c.model.packed.arrays() for c in cases]
-    dyns = [c.model.dynamics for c in cases]
+    dyns = [bound_dynamics(c.model, a) for c, a in zip(cases, arrays, strict=True)]
     unit_out = np.zeros((n, UNIT_OUT_SIZE))
     axle_out = np.zeros((p.n_axles, AXLE_OUT_SIZE))
     weights = np.array([_drive_weights(c.model) for c in cases])
@@ -185,7 +186,7 @@ def march_many(
         x, u = assemble(q, w, k)
         dx = np.empty_like(x)
         for row, member in enumerate(k):
-            dx[row] = dyns[member](x[row], u[row], *arrays[member], unit_out, axle_out)
+            dx[row] = dyns[member](x[row], u[row], unit_out, axle_out)
         psi = q[:, 2]
         c, s = np.cos(psi), np.sin(psi)
         px = q[:, 0] + gx[k] * c - gy[k] * s
@@ -304,8 +305,9 @@ def _result(
     axles = np.zeros((len(time), p.n_axles, AXLE_OUT_SIZE))
     poses = np.zeros((len(time), p.n_units, 3))
     pose = to_numba(unit_poses)
+    dynamics = bound_dynamics(model, arrays)
     for i in range(len(time)):
-        model.dynamics(states[i], inputs[i], *arrays, units[i], axles[i])
+        dynamics(states[i], inputs[i], units[i], axles[i])
         poses[i] = np.asarray(pose(states[i], p.unit_real))
     channels, unit_names = build_channels(model, time, states, inputs, units, axles, poses)
     return SimulationResult(
@@ -354,7 +356,7 @@ def steady_circle(
     p = model.packed
     n, nq = p.n_units, model.nq
     arrays = p.arrays()
-    dyn = model.dynamics
+    dyn = bound_dynamics(model, arrays)
     unit_out = np.zeros((n, UNIT_OUT_SIZE))
     axle_out = np.zeros((p.n_axles, AXLE_OUT_SIZE))
     weights = _drive_weights(model)
@@ -374,7 +376,7 @@ def steady_circle(
 
     def residual(z: np.ndarray) -> np.ndarray:
         x, u = assemble(z)
-        dx = np.asarray(dyn(x, u, *arrays, unit_out, axle_out))
+        dx = dyn(x, u, unit_out, axle_out)
         speed_p = np.hypot(v, z[2] + z[3] * xs)
         return np.concatenate([dx[nq:] / 9.80665, [(speed_p - z[3] * radius) / v]])
 

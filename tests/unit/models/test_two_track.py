@@ -12,10 +12,10 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from roadtrain.backends import to_casadi
+from roadtrain.backends import to_casadi, to_numba
 from roadtrain.models import OneTrackModel, Resistance
 from roadtrain.models.two_track import TwoTrackModel, TwoTrackOptions, roll_groups, unit_roll
-from roadtrain.models.two_track_equations import two_track_rhs
+from roadtrain.models.two_track_equations import two_track_core, two_track_rhs
 from roadtrain.parameter_sets import load_combination
 from roadtrain.sim import Simulation, SpeedHold
 from roadtrain.sim.signals import Constant, Ramp, SingleSine
@@ -87,6 +87,59 @@ def test_every_one_track_channel_exists(a_double, two_track) -> None:
     names_two = set(two_track.outputs(0.0, two_track.initial_state(SPEED), u))
     assert names_one <= names_two
     assert {"roll_3", "ltr_3", "ltr_group_1", "fz_left_3_0", "lifted_right_0_1"} <= names_two
+
+
+def test_kernel_and_channel_history_share_one_compiled_core(two_track) -> None:
+    # issue 11: the integration kernel (through two_track_dynamics) and the channel history
+    # call two_track_core with the same argument types, so numba compiles it once (a cold
+    # compilation of the core takes ~20 s on this machine)
+    result = _run(two_track, Constant(level=0.01), 0.5)
+    wheels, rolls = two_track.wheel_and_roll_outputs(result.states, result.inputs)
+    # (loaded from a warm cache, the callers bring the core compiled in: no signature here;
+    # test_one_compiled_core_on_a_fresh_cache checks the cold case)
+    assert len(to_numba(two_track_core).signatures) <= 1
+    # the shared scratch buffer leaks nothing between samples: a sample alone gives its row
+    k = len(result.time) // 2
+    one_wheels, one_rolls = two_track.wheel_and_roll_outputs(
+        result.states[k : k + 1], result.inputs[k : k + 1]
+    )
+    np.testing.assert_array_equal(wheels[k], one_wheels[0])
+    np.testing.assert_array_equal(rolls[k], one_rolls[0])
+    assert np.all(np.isfinite(wheels)) and np.all(np.isfinite(rolls))
+
+
+_FRESH_CORE = """
+from roadtrain.backends import to_numba
+from roadtrain.models.two_track import TwoTrackModel
+from roadtrain.models.two_track_equations import two_track_core
+from roadtrain.parameter_sets import load_combination
+from roadtrain.sim import Simulation, SpeedHold
+from roadtrain.sim.signals import Constant
+
+model = TwoTrackModel(load_combination("a_double_6x4"))
+sim = Simulation(model, {"steer": Constant(level=0.01)}, duration=0.2,
+                 speed_hold=SpeedHold(target_speed=22.0))
+result = sim.run()
+model.wheel_and_roll_outputs(result.states, result.inputs)
+print(len(to_numba(two_track_core).signatures))
+"""
+
+
+@pytest.mark.slow
+def test_one_compiled_core_on_a_fresh_cache(tmp_path) -> None:
+    import os
+    import subprocess
+    import sys
+
+    env = {
+        **os.environ,
+        "ROADTRAIN_CACHE_DIR": str(tmp_path / "jit"),
+        "NUMBA_CACHE_DIR": str(tmp_path / "numba"),
+    }
+    out = subprocess.run(
+        [sys.executable, "-c", _FRESH_CORE], env=env, capture_output=True, text=True, check=True
+    )
+    assert out.stdout.split()[-1] == "1"
 
 
 def test_agrees_with_one_track_at_low_lateral_acceleration(a_double, two_track) -> None:
