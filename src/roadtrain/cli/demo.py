@@ -7,6 +7,7 @@ import contextlib
 import json
 import multiprocessing
 import os
+import threading
 from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
@@ -20,20 +21,77 @@ console = Console()
 #: two or more cores): the PBS assessment shares nothing with the drive, and a first run on a
 #: fresh install spends most of its time compiling each stage's kernels.
 CONCURRENT_STAGE = "pbs"
+#: The stage that runs in whichever process is free first: the second process when the PBS
+#: assessment ends before the drive (a fresh install: both compile their kernels), else this one.
+FLOATING_STAGE = "cornering"
+
+
+class _Stages:
+    """Where each stage runs: :data:`CONCURRENT_STAGE` in a worker process, :data:`FLOATING_STAGE`
+    in the first process to be free, the rest here; on one core, every stage here in turn."""
+
+    def __init__(self, settings: Any, pool: concurrent.futures.Executor | None) -> None:
+        self._settings = settings
+        self._pool = pool
+        self._lock = threading.Lock()
+        self._claimed = False
+        self.futures: dict[str, concurrent.futures.Future[Any]] = {}
+        self._dispatcher: threading.Thread | None = None
+        if pool is not None:
+            from roadtrain.campaign.demo import run_stage
+
+            self.futures[CONCURRENT_STAGE] = pool.submit(run_stage, CONCURRENT_STAGE, settings)
+            self._dispatcher = threading.Thread(target=self._hand_over, daemon=True)
+            self._dispatcher.start()
+
+    def _claim(self) -> bool:
+        with self._lock:
+            first, self._claimed = not self._claimed, True
+            return first
+
+    def _hand_over(self) -> None:
+        """Give the floating stage to the worker once its stage is done (if still unclaimed)."""
+        from roadtrain.campaign.demo import run_stage
+
+        concurrent.futures.wait([self.futures[CONCURRENT_STAGE]])
+        if self._pool is None or not self._claim():
+            return
+        try:
+            future = self._pool.submit(run_stage, FLOATING_STAGE, self._settings)
+        except RuntimeError:  # the pool is shutting down: this process failed and is leaving
+            future = concurrent.futures.Future()
+            future.cancel()
+        self.futures[FLOATING_STAGE] = future
+
+    def local(self) -> list[str]:
+        """The stages this process runs, in order (the floating one last)."""
+        from roadtrain.campaign.demo import STAGES
+
+        names = [name for name in STAGES if name not in self.futures]
+        return sorted(names, key=lambda name: name == FLOATING_STAGE)
+
+    def result(self, name: str) -> Any:
+        """Run stage ``name`` here, or wait for the process that runs it."""
+        from roadtrain.campaign.demo import run_stage
+
+        if name == FLOATING_STAGE and self._pool is not None and not self._claim():
+            if self._dispatcher is not None:
+                self._dispatcher.join()
+            return self.futures[FLOATING_STAGE].result()
+        if name in self.futures:
+            return self.futures[name].result()
+        return run_stage(name, self._settings)
 
 
 @contextlib.contextmanager
-def _concurrent_stages(settings: Any) -> Iterator[dict[str, Any]]:
-    """Start :data:`CONCURRENT_STAGE` in a worker process (two or more cores), yielding
-    ``{name: future}``; on one core nothing is started and every stage runs in turn."""
-    from roadtrain.campaign.demo import run_stage
-
+def _concurrent_stages(settings: Any) -> Iterator[_Stages]:
+    """The stage placement (:class:`_Stages`): a worker process on two or more cores."""
     if (os.cpu_count() or 1) < 2:
-        yield {}
+        yield _Stages(settings, None)
         return
     context = multiprocessing.get_context("spawn")
     with concurrent.futures.ProcessPoolExecutor(1, mp_context=context) as pool:
-        yield {CONCURRENT_STAGE: pool.submit(run_stage, CONCURRENT_STAGE, settings)}
+        yield _Stages(settings, pool)
 
 
 def demo_command(
@@ -52,7 +110,7 @@ def demo_command(
 
     from rich.progress import Progress, SpinnerColumn, TextColumn, TimeElapsedColumn
 
-    from roadtrain.campaign.demo import STAGES, DemoSettings, run_stage
+    from roadtrain.campaign.demo import STAGES, DemoSettings
     from roadtrain.errors import RoadtrainError
     from roadtrain.viz.demo import demo_report
 
@@ -65,12 +123,13 @@ def demo_command(
         ) as bar:
             overall = bar.add_task("demo", total=len(STAGES))
             done = {}
-            with _concurrent_stages(settings) as pending:
-                # this process's stages first, then the one running beside them
-                for name in sorted(STAGES, key=lambda stage: stage in pending):
+            with _concurrent_stages(settings) as stages:
+                # this process's stages first (the floating one last), then the worker's
+                order = stages.local()
+                order += [name for name in STAGES if name not in order]
+                for name in order:
                     task = bar.add_task(f"stage {name}", total=1)
-                    future = pending.get(name)
-                    done[name] = future.result() if future else run_stage(name, settings)
+                    done[name] = stages.result(name)
                     bar.update(task, completed=1)
                     bar.advance(overall)
             results = [done[name] for name in STAGES]
