@@ -143,7 +143,11 @@ def _first_bad_value(flat: FloatArray) -> int:
     return -1
 
 
-@numba.njit(cache=True, inline="always")
+# The gap helpers are compiled as functions, not inlined at numba's IR level (inline="always"):
+# each is typed and lowered once and LLVM inlines it where it pays. Measured on a fresh cache,
+# the gap kernels of the drive compile in 21-30 s instead of 31-36 s (2 cores under load, two
+# runs each) and a batch call takes the same time within the noise (3.8-4.3 ms).
+@numba.njit(cache=True)
 def _point_box_distance2(u: float, v: float, half_l: float, half_w: float) -> float:
     """Squared distance [m^2] from point ``(u, v)`` in a box's frame to the box (0 inside)."""
     du = abs(u) - half_l
@@ -155,7 +159,7 @@ def _point_box_distance2(u: float, v: float, half_l: float, half_w: float) -> fl
     return du * du + dv * dv
 
 
-@numba.njit(cache=True, inline="always")
+@numba.njit(cache=True)
 def _gap_cs(
     ax: float,
     ay: float,
