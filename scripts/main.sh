@@ -4,5 +4,7 @@
 # (self-contained, interactive) and prints a summary. Extra args go to `roadtrain demo`.
 set -euo pipefail
 cd "$(dirname "$0")/.."
+start=$SECONDS
 bash scripts/setup.sh "${ROADTRAIN_EXTRAS:-}"
+echo "install: $((SECONDS - start)) s" >&2
 .venv/bin/roadtrain demo --out out "$@"
