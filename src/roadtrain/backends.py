@@ -100,8 +100,13 @@ def generic(func: F) -> F:
 
 
 def generic_inline(func: F) -> F:
-    """As :func:`generic`, and inline the numba form into its callers (small hot functions
-    such as tyre laws: saves the call overhead, costs compile time of the callers)."""
+    """As :func:`generic`, and inline the numba form into its callers at numba's IR level.
+
+    Costs compile time of every caller, and need not save any run time: LLVM inlines small
+    callees anyway. Measured for the tyre laws (issue 11, fresh cache, 2 cores under load): the
+    load-transfer-ratio standard compiled and ran in 149 s without, 377 s with, and a warm run
+    took 0.18 s without, 0.63 s with, the same value to the last digit; so no shipped function
+    uses it."""
     setattr(func, _INLINE_MARK, True)
     return generic(func)
 

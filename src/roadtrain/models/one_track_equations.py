@@ -27,7 +27,7 @@ from __future__ import annotations
 
 from typing import Any
 
-from roadtrain.backends import cos, fabs, fmax, generic, generic_inline, sin, sqrt, zeros1, zeros2
+from roadtrain.backends import cos, fabs, fmax, generic, sin, sqrt, zeros1, zeros2
 from roadtrain.models.layout import (
     A_FZ,
     A_X,
@@ -65,7 +65,7 @@ UNIT_OUT_SIZE = 8
 AXLE_OUT_SIZE = 5
 
 
-@generic_inline
+@generic
 def slip_denominator(vx: Any, v_eps: Any) -> Any:
     """Regularised ``|v_x|`` [m/s] for the slip of a rolling wheel at any speed.
 
@@ -112,7 +112,7 @@ def cholesky_solve_in_place(a: Any, b: Any) -> Any:
     return b
 
 
-@generic_inline
+@generic
 def propagate_coupling(
     jac: Any,
     i: Any,

@@ -35,7 +35,7 @@ from __future__ import annotations
 
 from typing import Any
 
-from roadtrain.backends import atan, fabs, fmax, fmin, generic_inline, select, sin, sqrt
+from roadtrain.backends import atan, fabs, fmax, fmin, generic, select, sin, sqrt
 
 __all__ = [
     "TYRE_PARAM_SIZE",
@@ -98,7 +98,7 @@ _GUARD = 1.0e-12
 
 
 # --- load dependencies --------------------------------------------------------------------------
-@generic_inline
+@generic
 def cornering_stiffness_at(coefficient: Any, constant: Any, fz: Any) -> Any:
     """Load-dependent cornering stiffness ``C_alpha = c1 * max(Fz, 0) + c0``.
 
@@ -118,7 +118,7 @@ def cornering_stiffness_at(coefficient: Any, constant: Any, fz: Any) -> Any:
     return coefficient * fmax(fz, 0.0) + constant
 
 
-@generic_inline
+@generic
 def load_dependent_friction(mu0: Any, mu1: Any, fz: Any, fz0: Any) -> Any:
     """Friction coefficient ``mu = max(mu0 + mu1 * (Fz - Fz0) / Fz0, 0)``.
 
@@ -145,7 +145,7 @@ def load_dependent_friction(mu0: Any, mu1: Any, fz: Any, fz0: Any) -> Any:
 
 
 # --- linear ---------------------------------------------------------------------------------------
-@generic_inline
+@generic
 def linear_lateral(slip_y: Any, stiffness: Any) -> Any:
     """Linear lateral tyre force ``F_Y = -C_alpha * S_Y`` (thesis eqs. 4.4, 4.5, ISO 8855 sign).
 
@@ -163,7 +163,7 @@ def linear_lateral(slip_y: Any, stiffness: Any) -> Any:
     return -stiffness * slip_y
 
 
-@generic_inline
+@generic
 def linear_longitudinal(slip_x: Any, stiffness: Any) -> Any:
     """Linear longitudinal tyre force ``F_X = C_X * S_X`` (thesis eq. 4.2).
 
@@ -182,7 +182,7 @@ def linear_longitudinal(slip_x: Any, stiffness: Any) -> Any:
 
 
 # --- brush ----------------------------------------------------------------------------------------
-@generic_inline
+@generic
 def brush_force(slip: Any, stiffness: Any, mu: Any, fz: Any) -> Any:
     """Brush-model force with a parabolic pressure distribution, positive along the slip.
 
@@ -218,7 +218,7 @@ def brush_force(slip: Any, stiffness: Any, mu: Any, fz: Any) -> Any:
     return 3.0 * limit * (zc - zc * fabs(zc) + zc * zc * zc / 3.0)
 
 
-@generic_inline
+@generic
 def brush_lateral(slip_y: Any, stiffness: Any, mu: Any, fz: Any) -> Any:
     """Lateral brush-model tyre force (parabolic pressure, isotropic friction).
 
@@ -244,7 +244,7 @@ def brush_lateral(slip_y: Any, stiffness: Any, mu: Any, fz: Any) -> Any:
     return -brush_force(slip_y, stiffness, mu, fz)
 
 
-@generic_inline
+@generic
 def brush_longitudinal(slip_x: Any, stiffness: Any, mu: Any, fz: Any) -> Any:
     """Longitudinal brush-model tyre force (Pacejka 3rd ed., sec. 3.2; thesis eq. 4.1).
 
@@ -270,7 +270,7 @@ def brush_longitudinal(slip_x: Any, stiffness: Any, mu: Any, fz: Any) -> Any:
 
 
 # --- Magic Formula --------------------------------------------------------------------------------
-@generic_inline
+@generic
 def magic_formula(x: Any, stiffness: Any, shape: Any, curvature: Any, peak: Any) -> Any:
     """Magic Formula ``y = D sin(C atan(B x - E (B x - atan(B x))))`` with ``B = K / (C D)``.
 
@@ -300,7 +300,7 @@ def magic_formula(x: Any, stiffness: Any, shape: Any, curvature: Any, peak: Any)
     return d * sin(shape * atan(bx - curvature * (bx - atan(bx))))
 
 
-@generic_inline
+@generic
 def magic_formula_lateral(
     slip_y: Any,
     fz: Any,
@@ -339,7 +339,7 @@ def magic_formula_lateral(
     return -magic_formula(atan(slip_y), cornering_stiffness, shape_factor, curvature_factor, peak)
 
 
-@generic_inline
+@generic
 def magic_formula_longitudinal(
     slip_x: Any,
     fz: Any,
@@ -377,7 +377,7 @@ def magic_formula_longitudinal(
 
 
 # --- combined slip ------------------------------------------------------------------------------
-@generic_inline
+@generic
 def friction_ellipse(fx: Any, fy: Any, mu_x: Any, mu_y: Any, fz: Any) -> tuple[Any, Any]:
     """Limit a force pair to the friction ellipse, longitudinal demand first (thesis eq. 4.6).
 
@@ -413,7 +413,7 @@ def friction_ellipse(fx: Any, fy: Any, mu_x: Any, mu_y: Any, fz: Any) -> tuple[A
     return fx_out, fy_out
 
 
-@generic_inline
+@generic
 def friction_ellipse_scaled(fx: Any, fy: Any, mu_x: Any, mu_y: Any, fz: Any) -> tuple[Any, Any]:
     """Scale a force pair proportionally onto the friction ellipse when outside (thesis eq. 4.6).
 
@@ -449,7 +449,7 @@ def friction_ellipse_scaled(fx: Any, fy: Any, mu_x: Any, mu_y: Any, fz: Any) -> 
 
 
 # --- kernel dispatch ----------------------------------------------------------------------------
-@generic_inline
+@generic
 def pure_lateral_force(law: int, params: Any, slip_y: Any, fz: Any) -> Any:
     """Pure-slip lateral force of one tyre (or one-track axle) from its packed parameter row.
 
@@ -489,7 +489,7 @@ def pure_lateral_force(law: int, params: Any, slip_y: Any, fz: Any) -> Any:
     raise ValueError("unknown tyre law code (expected 0, 1 or 2)")
 
 
-@generic_inline
+@generic
 def axle_forces(law: int, params: Any, slip_y: Any, fx_demand: Any, fz: Any) -> tuple[Any, Any]:
     """Longitudinal and lateral force of one tyre (or one-track axle): the kernel entry point.
 
