@@ -46,15 +46,15 @@ IntArray = NDArray[np.int64]
 #: Gap used for "no leader" [m]: far enough for the IDM interaction term to vanish.
 FAR = 1.0e9
 
-_free = njit(inline="always", error_model="numpy")(idm_free_term)
-_scale = njit(inline="always", error_model="numpy")(idm_braking_scale)
-_idm = njit(inline="always", error_model="numpy")(idm_given_free_term)
+_free = njit(error_model="numpy")(idm_free_term)
+_scale = njit(error_model="numpy")(idm_braking_scale)
+_idm = njit(error_model="numpy")(idm_given_free_term)
 
 # Parameter columns (roadtrain.traffic.population.PARAMETER_COLUMNS).
 V0, TH, S0, AMAX, B, DELTA, POL, ATH, BSAFE, BIAS, DUR = range(11)
 
 
-@njit(inline="always", error_model="numpy")
+@njit(error_model="numpy")
 def _acc(
     th: float,
     s0: float,

@@ -89,7 +89,7 @@ def neighbours_all_pairs(
                 foll[k] = j
 
 
-@njit(inline="always", error_model="numpy")
+@njit(error_model="numpy")
 def _gap(sj: float, si: float, ring: float) -> float:
     """Front-to-front distance ``sj - si`` [m], wrapped to ``(-ring/2, ring/2]`` on a ring."""
     ds = sj - si
