@@ -115,6 +115,11 @@ class TSPConfig:
         the combination's rearmost roll-coupled group.
     gap_margin
         Least gap [m] between any unit's body and any road user's box.
+    lag_time_gap
+        Least lag time gap [s] to a road user beside or behind in the target lane when the
+        rearmost unit enters that lane (:mod:`roadtrain.tsp.lag_gap`; default 0.83 s, the lag
+        gap LVC drivers accepted in the driving simulator study, digest 1.4); 0 still forbids
+        crossing in beside a road user.
     time_gap
         Each road user's box is stretched forward by its speed times this [s] (the lag gap a
         careful driver leaves when cutting in; :func:`~roadtrain.tsp.forecast_users`).
@@ -155,6 +160,7 @@ class TSPConfig:
     lateral_acceleration_limit: float = quantity("m/s^2", default=math.nan)
     gap_margin: float = quantity("m", default=0.5)
     time_gap: float = quantity("s", default=0.5)
+    lag_time_gap: float = quantity("s", default=0.83)
     edge_margin: float = quantity("m", default=0.0)
     max_steer: float = quantity("rad", default=0.6)
     max_steer_rate: float = quantity("rad/s", default=0.5)
@@ -181,6 +187,7 @@ class TSPConfig:
         for name in (
             "gap_margin",
             "time_gap",
+            "lag_time_gap",
             "edge_margin",
             "slow_down",
             "window_behind",

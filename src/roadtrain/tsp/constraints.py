@@ -14,6 +14,9 @@ name                      unit     margin
 ``friction``              -        ``1 - max over axles of sqrt(F_x^2 + F_y^2) / (mu F_z)``
 ``follower_braking``      m/s^2    comfortable limit - hardest braking the candidate imposes on
                                    another road user (conditioned IDM; else the limit itself)
+``lag_gap``               s        time gap of the road user beside or behind in the target lane
+                                   when the rearmost unit enters it - the least lag gap, at that
+                                   step only (:mod:`roadtrain.tsp.lag_gap`; else ``+inf``)
 ========================  =======  =================================================================
 
 The gaps are exact oriented-box gaps (separating-axis theorem, :mod:`roadtrain.geometry`).
@@ -43,8 +46,9 @@ CONSTRAINTS = (
     "steering_rate",
     "friction",
     "follower_braking",
+    "lag_gap",
 )
-UNITS = ("m/s^2", "m", "m", "m", "rad", "rad/s", "-", "m/s^2")
+UNITS = ("m/s^2", "m", "m", "m", "rad", "rad/s", "-", "m/s^2", "s")
 
 _AY = 7  # unit_out column of the lateral acceleration (models.one_track_equations)
 _FX, _FY, _FZ = 1, 2, 3  # axle_out columns
@@ -93,6 +97,7 @@ def check(
     friction: float,
     imposed_braking: FloatArray | None = None,
     comfortable_deceleration: float = 2.0,
+    lag_gap: FloatArray | None = None,
 ) -> Margins:
     """Margins of every candidate at every step (shapes: ``C`` candidates, ``T`` steps).
 
@@ -111,6 +116,9 @@ def check(
     imposed_braking
         Hardest deceleration each candidate imposes on another road user at each step
         ``(C, T)`` [m/s^2] (none: 0), against ``comfortable_deceleration`` [m/s^2].
+    lag_gap
+        Lag-gap margins ``(C, T)`` [s] (:func:`roadtrain.tsp.lag_gap.lag_gap_margins`; none:
+        ``+inf``, the constraint does not bind).
     """
     n_c, n_t, n_u = unit_boxes.shape[:3]
     values = np.empty((n_c, len(CONSTRAINTS), n_t))
@@ -145,4 +153,5 @@ def check(
     )
     braking = np.zeros((n_c, n_t)) if imposed_braking is None else imposed_braking
     values[:, 7] = comfortable_deceleration - braking
+    values[:, 8] = np.inf if lag_gap is None else lag_gap
     return Margins(values=values, unit_gaps=gaps, nearest=nearest)

@@ -36,6 +36,7 @@ from roadtrain.tsp.candidates import Candidate, Manoeuvre, candidate_rows, rebas
 from roadtrain.tsp.config import TrafficModel, TSPConfig, lateral_limit
 from roadtrain.tsp.constraints import CONSTRAINTS, Margins, check
 from roadtrain.tsp.kernels import road_margins, unit_frenet
+from roadtrain.tsp.lag_gap import lag_gap_margins
 from roadtrain.tsp.traffic_forecast import UserForecast, conditioned_forecast, stretch
 
 __all__ = ["TrafficSituationPredictor", "CycleResult", "Situation", "vehicle_geometry"]
@@ -337,12 +338,13 @@ class TrafficSituationPredictor:
         boxes = np.empty((n, n_t, self.box_geo.shape[0], 5))
         road = np.empty((n, n_t))
         corridor = np.empty((n, n_t))
+        target_final = states[:, K.S_TARGET].astype(np.int64)
         road_margins(
             base,
             np.ascontiguousarray(poses),
             self.box_geo,
             self.axle_geo,
-            states[:, K.S_TARGET].astype(np.int64),
+            target_final,
             boxes,
             road,
             corridor,
@@ -367,11 +369,16 @@ class TrafficSituationPredictor:
                 dt=cfg.dt,
             )  # fmt: skip
             extra_timings["conditioned traffic"] = _time.perf_counter() - tic
+            lag, _ = lag_gap_margins(base, boxes, user_boxes, speeds, target_final,
+                                     cfg.lag_time_gap, users.time_gap)  # fmt: skip
             if cfg.time_gap > 0.0:
                 for c in range(n):
                     user_boxes[c] = self._lag_gap(user_boxes[c], speeds[c], boxes[0, :1])
-        elif cfg.time_gap > 0.0 and users.speed is not None and users.n_boxes:
-            user_boxes = self._lag_gap(users.boxes, users.speed, boxes[0, :1])
+        else:
+            lag, _ = lag_gap_margins(base, boxes, users.boxes, users.speed, target_final,
+                                     cfg.lag_time_gap, users.time_gap)  # fmt: skip
+            if cfg.time_gap > 0.0 and users.speed is not None and users.n_boxes:
+                user_boxes = self._lag_gap(users.boxes, users.speed, boxes[0, :1])
         margins = check(
             units_out=units,
             axles_out=axles,
@@ -389,6 +396,7 @@ class TrafficSituationPredictor:
             friction=cfg.friction,
             imposed_braking=imposed,
             comfortable_deceleration=cfg.comfortable_deceleration,
+            lag_gap=lag,
         )
         tuc = _time.perf_counter()
         nq = self.model.nq

@@ -1,0 +1,205 @@
+"""The lag-gap constraint at the lane crossing: the time gap left to a road user in the target
+lane when the subject's rearmost unit enters that lane.
+
+A careful LVC driver changes lanes (or changes back in front of a vehicle just overtaken) only
+when the road user behind in the target lane is at least a time gap behind the rear of the
+combination. The driving simulator study of LVC drivers (Nilsson, Laine et al., VTI;
+``literature-digest.md`` 1.4, ``tests/reference/tsp/accepted_gaps_simulator_study.json``)
+measured an accepted lag gap of about 0.83 s at 17.3 m/s; that is the default limit
+(:attr:`~roadtrain.tsp.TSPConfig.lag_time_gap`).
+
+Definitions (those of :mod:`roadtrain.tsp.gaps`, measured along the road, Frenet station ``s``)
+at the **crossing step** ``t_c`` of a candidate: the first prediction step at which any corner
+of the rearmost unit's body lies in the candidate's final lane, when none did at the first step
+(a candidate that stays in its lane, or whose rear unit is already in the target lane now, has
+no crossing and no lag-gap margin). At ``t_c``, a road user box counts when it overlaps the
+target lane laterally and its rear is behind the front of the rearmost unit (beside or behind
+it). Its lag gap [s] is::
+
+    g = (s_rear_subject - s_front_user) / max(v_user, V_MIN)
+
+(negative when it is beside the rear unit), with ``s_rear_subject`` the rearmost corner of the
+rear unit and ``v_user`` the road user's predicted speed at ``t_c``. The margin at ``t_c`` is
+``min over users of g - limit`` [s]; at every other step, and with no road user beside or behind
+in the target lane, it is ``+inf`` (no lag vehicle: the constraint does not bind).
+
+The crossing time, the subject's rear and the road users' positions all come from the
+prediction (the candidate's unit boxes and the road users' forecast boxes at ``t_c``), not from
+the situation at the decision.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numpy.typing import NDArray
+
+from roadtrain.driver.kernel import (
+    C_H,
+    _global_index,
+    _interp,
+    _lane_centre,
+    _lane_width,
+    _localise,
+)
+from roadtrain.jit import njit
+
+__all__ = ["V_MIN", "lag_gap_margins", "lag_margins_kernel"]
+
+FloatArray = NDArray[np.float64]
+
+#: Least road-user speed [m/s] the lag distance is divided by (a user at rest behind the
+#: subject is 1 m per second of gap; one beside it gives a negative gap either way).
+V_MIN = 1.0
+
+
+@njit
+def _extent(params, box, guess):  # type: ignore[no-untyped-def]
+    """``(s_lo, s_hi, d_lo, d_hi, index)`` of the body box ``(x, y, heading, length, width)`` in
+    the road frame of ``params`` (the box rotated by its heading relative to the road)."""
+    s, d, idx = _localise(params, box[0], box[1], guess)
+    rel = box[2] - _interp(params, C_H, s)
+    hl = 0.5 * box[3]
+    hw = 0.5 * box[4]
+    ds = hl * abs(math.cos(rel)) + hw * abs(math.sin(rel))
+    dd = hl * abs(math.sin(rel)) + hw * abs(math.cos(rel))
+    return s - ds, s + ds, d - dd, d + dd, idx
+
+
+@njit
+def lag_margins_kernel(  # type: ignore[no-untyped-def]
+    params, rear_boxes, users, speed, target_final, limit, v_min, out, crossing
+):
+    """Fill ``out (C, T)`` with the lag-gap margins [s] and ``crossing (C,)`` with each
+    candidate's crossing step (-1: none), in place.
+
+    Parameters
+    ----------
+    params
+        The driver row of the cycle (its road block).
+    rear_boxes
+        The rearmost unit's body box per candidate and step, ``(C, T, 5)``.
+    users
+        Road user boxes ``(Cu, T, N, 5)``; ``Cu`` is 1 (one forecast for all candidates) or
+        ``C`` (a forecast per candidate). Boxes with a non-finite centre are absent.
+    speed
+        Each box's road user's speed ``(Cu, T, N)`` [m/s].
+    target_final
+        Lane row each candidate ends in, ``(C,)`` (row 0 the rightmost lane).
+    limit, v_min
+        The least lag time gap [s] and the least speed the lag distance is divided by [m/s].
+    """
+    n_c, n_t = rear_boxes.shape[0], rear_boxes.shape[1]
+    n_u = users.shape[2]
+    n_cu = users.shape[0]
+    for c in range(n_c):
+        crossing[c] = -1
+        for t in range(n_t):
+            out[c, t] = math.inf
+        if not math.isfinite(rear_boxes[c, 0, 0]):
+            continue
+        k = int(target_final[c])
+        guess = _global_index(params, rear_boxes[c, 0, 0], rear_boxes[c, 0, 1])
+        tc = -1
+        s_lo = s_hi = 0.0
+        for t in range(n_t):
+            if not math.isfinite(rear_boxes[c, t, 0]):
+                break
+            lo, hi, d_lo, d_hi, guess = _extent(params, rear_boxes[c, t], guess)
+            s_mid = 0.5 * (lo + hi)
+            right = _lane_centre(params, k, s_mid) - 0.5 * _lane_width(params, k, s_mid)
+            left = _lane_centre(params, k, s_mid) + 0.5 * _lane_width(params, k, s_mid)
+            inside = d_hi > right and d_lo < left
+            if t == 0:
+                if inside:
+                    break  # already in the target lane now: no crossing ahead
+                continue
+            if inside:
+                tc = t
+                s_lo = lo
+                s_hi = hi
+                break
+        if tc < 0:
+            continue
+        crossing[c] = tc
+        cu = c if n_cu > 1 else 0
+        worst = math.inf
+        for n in range(n_u):
+            box = users[cu, tc, n]
+            if not math.isfinite(box[0]):
+                continue
+            u_lo, u_hi, ud_lo, ud_hi, _ = _extent(params, box, guess)
+            s_mid = 0.5 * (u_lo + u_hi)
+            right = _lane_centre(params, k, s_mid) - 0.5 * _lane_width(params, k, s_mid)
+            left = _lane_centre(params, k, s_mid) + 0.5 * _lane_width(params, k, s_mid)
+            if not (ud_hi > right and ud_lo < left):
+                continue  # not in the target lane
+            if u_lo >= s_hi:
+                continue  # ahead of the rear unit: a lead, not a lag vehicle
+            gap = (s_lo - u_hi) / max(speed[cu, tc, n], v_min)
+            worst = min(worst, gap)
+        out[c, tc] = worst - limit
+
+
+def lag_gap_margins(
+    params: FloatArray,
+    unit_boxes: FloatArray,
+    users: FloatArray,
+    speed: FloatArray | None,
+    target_final: NDArray[np.int64],
+    limit: float,
+    stretched: float = 0.0,
+) -> tuple[FloatArray, NDArray[np.int64]]:
+    """Lag-gap margins ``(C, T)`` [s] and crossing steps ``(C,)`` of every candidate (see the
+    module docstring).
+
+    Parameters
+    ----------
+    params
+        The cycle's driver row (road block).
+    unit_boxes
+        The candidates' unit boxes ``(C, T, U, 5)``; the last unit is the rearmost.
+    users
+        Road user boxes ``(T, N, 5)`` or per candidate ``(C, T, N, 5)``, stretched forward by
+        ``stretched`` [s] times their speed (:func:`~roadtrain.tsp.forecast_users`); the
+        stretch is taken off again, so the lag gap is measured to the true front bumpers.
+    speed
+        Each box's road user's speed ``(T, N)`` or ``(C, T, N)`` [m/s]; ``None``: no speeds,
+        so no road users are judged (every margin ``+inf``).
+    target_final
+        Lane row each candidate ends in ``(C,)``.
+    limit
+        The least lag time gap [s].
+    """
+    n_c, n_t = unit_boxes.shape[:2]
+    out = np.empty((n_c, n_t))
+    crossing = np.empty(n_c, dtype=np.int64)
+    rear = np.ascontiguousarray(unit_boxes[:, :, -1, :], dtype=float)
+    u = np.asarray(users, dtype=float)
+    if speed is None or u.shape[-2] == 0:
+        u = np.zeros((1, n_t, 0, 5))
+        v = np.zeros((1, n_t, 0))
+    else:
+        v = np.asarray(speed, dtype=float)
+        if u.ndim == 3:
+            u = u[None]
+            v = v[None]
+        if stretched > 0.0:  # back to the true bodies (the inverse of ``stretch``)
+            extra = v * stretched
+            u = np.array(u, dtype=float)
+            u[..., 0] -= 0.5 * extra * np.cos(u[..., 2])
+            u[..., 1] -= 0.5 * extra * np.sin(u[..., 2])
+            u[..., 3] -= extra
+    lag_margins_kernel(
+        params,
+        rear,
+        np.ascontiguousarray(u),
+        np.ascontiguousarray(v),
+        np.ascontiguousarray(target_final, dtype=np.int64),
+        float(limit),
+        V_MIN,
+        out,
+        crossing,
+    )
+    return out, crossing
