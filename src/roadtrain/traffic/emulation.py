@@ -324,7 +324,7 @@ class EmulatedTraffic:
         front, rear, lane, v = self._reference(ev.reference)
         length = nominal_shape(ev.vehicle_class).length
         if isinstance(ev, CutIn):
-            i = self._spawn(k, ev.vehicle_class, front + ev.gap + length, lane + ev.side.value,
+            i = self._spawn(k, ev.vehicle_class, front + ev.gap + length, self._side_lane(lane, ev),
                             v + ev.speed_difference, "cut-in lane")  # fmt: skip
             self.target[i] = lane
             self.params[i, DUR] = ev.duration
@@ -332,8 +332,16 @@ class EmulatedTraffic:
             self._spawn(k, ev.vehicle_class, front + ev.gap + length, lane + ev.lane_offset,
                         ev.speed, "slow-vehicle lane")  # fmt: skip
         elif isinstance(ev, FastApproach):
-            self._spawn(k, ev.vehicle_class, rear - ev.distance, lane + ev.side.value,
+            self._spawn(k, ev.vehicle_class, rear - ev.distance, self._side_lane(lane, ev),
                         v + ev.speed_difference, "approach lane")  # fmt: skip
+
+    def _side_lane(self, lane: int, ev: CutIn | FastApproach) -> int:
+        """The lane on the event's side of ``lane``, or on the other side when there is none
+        there and the event allows it (``other_side_if_missing``)."""
+        side = lane + ev.side.value
+        if ev.other_side_if_missing and not 0 <= side < self.table.n_lanes:
+            return lane - ev.side.value
+        return side
 
     def _leader_of(self, reference: int | None) -> int:
         front, _, lane, _ = self._reference(reference)

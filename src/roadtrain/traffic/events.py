@@ -48,7 +48,9 @@ class CutIn:
 
     At ``start_time`` it appears in the lane on ``side`` of the reference, its rear ``gap`` ahead
     of the reference's front, at the reference's speed plus ``speed_difference``, and at once
-    changes into the reference's lane, taking ``duration`` centre to centre.
+    changes into the reference's lane, taking ``duration`` centre to centre. With
+    ``other_side_if_missing``, a reference with no lane on ``side`` at ``start_time`` (it has
+    changed lanes since the scenario was drawn) gets the cut-in from its other side.
     """
 
     start_time: float = quantity("s", default=0.0)
@@ -58,6 +60,7 @@ class CutIn:
     side: Side = Side.LEFT
     vehicle_class: VehicleClass = VehicleClass.CAR
     reference: int | None = None
+    other_side_if_missing: bool = False
 
     def __post_init__(self) -> None:
         _check_common(self.start_time, self.reference)
@@ -127,7 +130,8 @@ class SlowVehicle:
 class FastApproach:
     """A fast road user approaching in the lane on ``side`` (the target lane of a lane change):
     spawned with its front ``distance`` behind the reference's rear, at the reference's speed
-    plus ``speed_difference``, which it keeps, staying in its lane."""
+    plus ``speed_difference``, which it keeps, staying in its lane. ``other_side_if_missing``:
+    as :class:`CutIn`'s."""
 
     start_time: float = quantity("s", default=0.0)
     distance: float = quantity("m", default=60.0)
@@ -135,6 +139,7 @@ class FastApproach:
     side: Side = Side.LEFT
     vehicle_class: VehicleClass = VehicleClass.CAR
     reference: int | None = None
+    other_side_if_missing: bool = False
 
     def __post_init__(self) -> None:
         _check_common(self.start_time, self.reference)

@@ -1,7 +1,10 @@
 """Safety campaign: seeded random highway scenarios driven by the TSP (issue 14, acceptance 4-5).
 
-Every seed is a :func:`~roadtrain.tsp.scenarios.random_highway` scenario (density, speeds, a
-cut-in, a braking leader). The campaign records, per seed, collisions of any unit of the subject
+Every seed is a random highway scenario of a versioned generator (density, speeds, a cut-in, a
+braking leader): ``v2`` (:func:`~roadtrain.tsp.scenarios.random_highway_v2`, the default: road
+users behind and beside the subject too, a fast approach from behind, no event in a lane that
+does not exist) or ``v1`` (:func:`~roadtrain.tsp.scenarios.random_highway`, kept as it was so
+that its seeds replay). The campaign records, per seed, collisions of any unit of the subject
 vehicle (ground truth: plant unit boxes against the traffic's boxes after every cycle), road
 departures, the worst margins, the lead and lag gaps accepted at every lane-change start
 (:mod:`roadtrain.tsp.gaps`, next to the simulator study's LVC drivers), and the same cycles judged
@@ -32,7 +35,7 @@ from roadtrain.errors import RoadtrainValidationError
 from roadtrain.tsp.config import TSPConfig
 from roadtrain.tsp.gaps import SIMULATOR_STUDY, RecordingTraffic, accepted_gaps, gap_table
 from roadtrain.tsp.predictor import CycleResult
-from roadtrain.tsp.scenarios import Scenario, random_highway, run
+from roadtrain.tsp.scenarios import Scenario, random_scenario, run
 from roadtrain.tsp.tractor_only import judge_tractor_only
 
 __all__ = [
@@ -226,13 +229,15 @@ def safety_campaign(
     config: TSPConfig | None = None,
     failures_file: Path | None = None,
     progress: Callable[[SeedOutcome], None] | None = None,
+    generator: str = "v2",
 ) -> CampaignResult:
-    """Drive every seed for ``duration`` [s]; write failing seeds to ``failures_file`` (JSON:
-    seed, scenario id, duration, n_vehicles) so that :func:`replay` runs them again."""
+    """Drive every seed of ``generator`` (``"v2"`` or ``"v1"``) for ``duration`` [s]; write
+    failing seeds to ``failures_file`` (JSON: seed, scenario id, generator, duration,
+    n_vehicles) so that :func:`replay` runs them again."""
     cfg = config or TSPConfig()
     outcomes = []
     for seed in seeds:
-        scn = random_highway(int(seed), n_vehicles=n_vehicles)
+        scn = random_scenario(generator, int(seed), n_vehicles=n_vehicles)
         out, _ = drive_seed(scn, config=cfg, duration=duration, seed=int(seed))
         outcomes.append(out)
         if progress is not None:
@@ -240,20 +245,23 @@ def safety_campaign(
     campaign = CampaignResult(tuple(outcomes))
     if failures_file is not None:
         records = [
-            {"seed": o.seed, "scenario": o.scenario, "duration": duration, "n_vehicles": n_vehicles}
+            {"seed": o.seed, "scenario": o.scenario, "generator": generator,
+             "duration": duration, "n_vehicles": n_vehicles}
             for o in campaign.failures
-        ]
+        ]  # fmt: skip
         Path(failures_file).write_text(json.dumps(records, indent=1))
     return campaign
 
 
 def replay(failures_file: Path, *, config: TSPConfig | None = None) -> CampaignResult:
-    """Run the seeds saved by :func:`safety_campaign` again (same scenarios, same outcome)."""
+    """Run the seeds saved by :func:`safety_campaign` again (same scenarios, same outcome; a
+    record without ``generator``, written before v2, is a v1 seed)."""
     records = json.loads(Path(failures_file).read_text())
     outcomes = []
     cfg = config or TSPConfig()
     for rec in records:
-        scn = random_highway(int(rec["seed"]), n_vehicles=int(rec["n_vehicles"]))
+        gen = str(rec.get("generator", "v1"))
+        scn = random_scenario(gen, int(rec["seed"]), n_vehicles=int(rec["n_vehicles"]))
         out, _ = drive_seed(scn, config=cfg, duration=float(rec["duration"]), seed=int(rec["seed"]))
         outcomes.append(out)
     return CampaignResult(tuple(outcomes))
@@ -357,6 +365,7 @@ def main(argv: list[str] | None = None) -> None:
     ap.add_argument("--seeds", type=int, default=200)
     ap.add_argument("--first", type=int, default=0)
     ap.add_argument("--duration", type=float, default=10.0)
+    ap.add_argument("--generator", default="v2", help="random highway version (v1 or v2)")
     ap.add_argument("--failures", type=Path, default=Path("tsp_failed_seeds.json"))
     ap.add_argument("--table", type=Path, default=None, help="campaign-layer output folder")
     ap.add_argument("--replay", type=Path, default=None, help="failing seeds file to replay")
@@ -377,7 +386,7 @@ def main(argv: list[str] | None = None) -> None:
         campaign = read_campaign(args.table)
         records = [
             {"seed": o.seed, "scenario": o.scenario, "duration": args.duration,
-             "n_vehicles": 20}
+             "n_vehicles": 20, "generator": o.scenario.split("-")[2]}
             for o in campaign.failures
         ]  # fmt: skip
         if records:
@@ -389,6 +398,7 @@ def main(argv: list[str] | None = None) -> None:
             range(args.first, args.first + args.seeds),
             duration=args.duration,
             failures_file=args.failures,
+            generator=args.generator,
         )
     print(report(campaign))
 

@@ -62,7 +62,17 @@ from roadtrain.tsp.config import TSPConfig
 from roadtrain.tsp.loop import DriveLoop, DriveResult, LoopOptions
 from roadtrain.tsp.predictor import CycleResult, TrafficSituationPredictor
 
-__all__ = ["Scenario", "SCENARIOS", "SensorRange", "scenario", "random_highway", "run"]
+__all__ = [
+    "GENERATORS",
+    "Scenario",
+    "SCENARIOS",
+    "SensorRange",
+    "scenario",
+    "random_highway",
+    "random_highway_v2",
+    "random_scenario",
+    "run",
+]
 
 
 @dataclass(frozen=True, slots=True, kw_only=True)
@@ -365,6 +375,150 @@ def random_highway(
     )
 
 
+#: Station of the subject's tractor CoG in ``random-highway-v2`` [m], and the A-double's reach
+#: behind it (rear bumper, about; the shipped A-double is 32 m long) [m].
+_V2_START = 600.0
+_REAR = 30.0
+_V2_LANES = (-1, -2, -3)
+
+
+def random_highway_v2(
+    seed: int,
+    *,
+    n_vehicles: int = 20,
+    length: float = 3000.0,
+    speed_range: tuple[float, float] = (60.0 / 3.6, 90.0 / 3.6),
+    cut_in: bool = True,
+    braking: bool = True,
+    approach: bool = True,
+    beside: bool = True,
+) -> Scenario:
+    """A seeded random highway, version 2 (three lanes, 3 km): the subject starts 600 m in, in
+    any lane, with road users ahead of, **behind and beside** it, so that lag gaps are
+    exercised.
+
+    * ``n_vehicles`` road users (:func:`~roadtrain.traffic.random_population`, desired speeds in
+      ``speed_range`` [m/s]) over the first 1800 m, none in the subject's lane from 40 m behind
+      its rear to 60 m ahead of its front;
+    * ``beside``: with probability 1/2 a car or truck beside the trailers in a lane next to the
+      subject, slightly slower or faster (-3 to +1 m/s);
+    * ``cut_in``: a cut-in at 3-15 s, 8-30 m ahead, from a random side, from the other side when
+      the subject has no lane on that side then (:class:`~roadtrain.traffic.CutIn`
+      ``other_side_if_missing``: v1 cut in from the left only and failed in the generator when
+      the subject had moved to the leftmost lane);
+    * ``braking``: a spawned leader that brakes at 2-5 m/s^2 for 1-3 s at 5-20 s;
+    * ``approach``: a road user approaching from 20-80 m behind in a lane next to the subject,
+      2-10 m/s faster, at 0-8 s (same side rule).
+
+    No event is ever placed in a lane that does not exist; the same seed gives the same
+    scenario.
+    """
+    if n_vehicles < 0:
+        raise RoadtrainValidationError("n_vehicles", n_vehicles, "must be >= 0")
+    rng = np.random.default_rng(seed)
+    road = straight_road(3, length=length)
+    lo, hi = speed_range
+    ranges = {k: dataclasses.replace(r, desired_speed=(lo, hi)) for k, r in DRIVER_RANGES.items()}
+    pop_seed = int(rng.integers(2**31))
+    lane = int(rng.choice(_V2_LANES))
+    speed = float(rng.uniform(lo, hi))
+    sides = (Side.LEFT, Side.RIGHT)
+    events: list[object] = []
+    if cut_in:
+        events.append(
+            CutIn(
+                start_time=float(rng.uniform(3.0, 15.0)),
+                gap=float(rng.uniform(8.0, 30.0)),
+                speed_difference=float(rng.uniform(-4.0, 2.0)),
+                side=sides[int(rng.integers(2))],
+                other_side_if_missing=True,
+            )
+        )
+    if braking:
+        events.append(
+            HardBraking(
+                start_time=float(rng.uniform(5.0, 20.0)),
+                deceleration=float(rng.uniform(2.0, 5.0)),
+                duration=float(rng.uniform(1.0, 3.0)),
+                spawn_lead=SpawnedLead(gap=float(rng.uniform(40.0, 80.0))),
+            )
+        )
+    if approach:
+        events.append(
+            FastApproach(
+                start_time=float(rng.uniform(0.0, 8.0)),
+                distance=float(rng.uniform(20.0, 80.0)),
+                speed_difference=float(rng.uniform(2.0, 10.0)),
+                side=sides[int(rng.integers(2))],
+                other_side_if_missing=True,
+            )
+        )
+    # a road user beside the trailers in a lane next to the subject's
+    side_lane = 0
+    beside_row: tuple[Any, ...] | None = None
+    if beside and rng.uniform() < 0.5:
+        nearby = [k for k in (lane - 1, lane + 1) if k in _V2_LANES]
+        side_lane = nearby[int(rng.integers(len(nearby)))]
+        cls = (VehicleClass.CAR, VehicleClass.TRUCK)[int(rng.integers(2))]
+        shape = nominal_shape(cls)
+        front = _V2_START + float(rng.uniform(-_REAR + 0.5 * shape.length, 0.0))
+        v = max(speed + float(rng.uniform(-3.0, 1.0)), 1.0)
+        beside_row = (cls, shape, front, side_lane, v)
+
+    def build(r: Road) -> EmulatedTraffic:
+        pop = random_population(
+            r, n_vehicles, pop_seed, ranges=ranges, s_range=(0.0, min(1800.0, r.length))
+        )
+        rear_room = _V2_START - _REAR - 40.0
+        ahead_room = _V2_START + _FRONT + 60.0
+        keep = ~((pop.lane == lane) & (pop.s > rear_room) & (pop.s - pop.lengths < ahead_room))
+        if beside_row is not None:
+            near = np.abs(pop.s - beside_row[2]) < beside_row[1].length + 25.0
+            keep &= ~((pop.lane == side_lane) & near)
+        pop = _subset(pop, keep)
+        if beside_row is not None:
+            extra = TrafficPopulation.from_vehicles(
+                [beside_row], idm=IDMParameters(desired_speed=beside_row[4])
+            )
+            pop = _concat(pop, extra)
+        return EmulatedTraffic(r, pop, dt=0.1, events=tuple(events))  # type: ignore[arg-type]
+
+    return Scenario(
+        id=f"random-highway-v2-seed{seed}",
+        description=f"random highway v2, {n_vehicles} road users around the subject, seed {seed}",
+        road=road,
+        traffic=build,
+        lane_id=lane,
+        speed=speed,
+        station=_V2_START,
+        duration=30.0,
+    )
+
+
+#: The random highway generators by version (ids ``random-highway-<version>-seed<N>``).
+GENERATORS: dict[str, Callable[..., Scenario]] = {}
+
+
+def random_scenario(generator: str, seed: int, *, n_vehicles: int = 20) -> Scenario:
+    """The random highway of ``generator`` (``"v1"`` or ``"v2"``) for ``seed``."""
+    if generator not in GENERATORS:
+        raise RoadtrainValidationError(
+            "generator", generator, f"must be one of {sorted(GENERATORS)}"
+        )
+    return GENERATORS[generator](int(seed), n_vehicles=n_vehicles)
+
+
+def _concat(a: TrafficPopulation, b: TrafficPopulation) -> TrafficPopulation:
+    return TrafficPopulation(
+        classes=a.classes + b.classes,
+        shapes=a.shapes + b.shapes,
+        s=np.concatenate([a.s, b.s]),
+        lane=np.concatenate([a.lane, b.lane]),
+        speed=np.concatenate([a.speed, b.speed]),
+        parameters=np.concatenate([a.parameters, b.parameters]),
+    )
+
+
 def _subset(pop: TrafficPopulation, keep: np.ndarray) -> TrafficPopulation:
     idx = np.flatnonzero(keep)
     return TrafficPopulation(
@@ -378,14 +532,19 @@ def _subset(pop: TrafficPopulation, keep: np.ndarray) -> TrafficPopulation:
 
 
 def scenario(name: str) -> Scenario:
-    """The scenario with id ``name`` (``random-highway-v1-seed<N>`` for a random one)."""
+    """The scenario with id ``name`` (``random-highway-v1-seed<N>`` or
+    ``random-highway-v2-seed<N>`` for a random one)."""
     if name in SCENARIOS:
         return SCENARIOS[name]
-    prefix = "random-highway-v1-seed"
-    if name.startswith(prefix) and name[len(prefix) :].isdigit():
-        return random_highway(int(name[len(prefix) :]))
-    known = sorted(SCENARIOS) + [f"{prefix}<N>"]
+    for version, generator in GENERATORS.items():
+        prefix = f"random-highway-{version}-seed"
+        if name.startswith(prefix) and name[len(prefix) :].isdigit():
+            return generator(int(name[len(prefix) :]))
+    known = sorted(SCENARIOS) + [f"random-highway-{v}-seed<N>" for v in GENERATORS]
     raise RoadtrainValidationError("scenario", name, f"unknown; known: {known}")
+
+
+GENERATORS.update(v1=random_highway, v2=random_highway_v2)
 
 
 def run(

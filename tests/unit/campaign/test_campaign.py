@@ -228,12 +228,13 @@ def test_tsp_safety_campaign_runs_through_the_campaign_runner(tmp_path: Path) ->
         {
             "name": "tsp-safety",
             "run": "tsp-safety",
+            "fixed": {"generator": "v2"},
             "axes": {"seed": [3, 4], "duration": [1.0], "n_vehicles": [8]},
         }
     )
     table = run_campaign(spec, tmp_path, executor=Executor.SERIAL).table
     assert table["status"].tolist() == ["ok", "ok"]
-    direct = safety_campaign([3, 4], duration=1.0, n_vehicles=8).outcomes
+    direct = safety_campaign([3, 4], duration=1.0, n_vehicles=8, generator="v2").outcomes
     for k, outcome in enumerate(direct):
         expected = outcome_row(outcome)
         for key, value in expected.items():
