@@ -13,7 +13,9 @@ from roadtrain.tsp.campaign import replay, safety_campaign
 
 @pytest.mark.slow
 def test_short_campaign_has_no_conflict_and_replays_bit_for_bit(tmp_path):
-    campaign = safety_campaign(range(2), duration=1.0, failures_file=tmp_path / "failed.json")
+    campaign = safety_campaign(
+        range(2), duration=1.0, failures_file=tmp_path / "failed.json", generator="v2"
+    )
     assert campaign.failures == ()
     assert json.loads((tmp_path / "failed.json").read_text()) == []
     for o in campaign.outcomes:
@@ -23,8 +25,8 @@ def test_short_campaign_has_no_conflict_and_replays_bit_for_bit(tmp_path):
     seed = campaign.outcomes[1]
     saved = tmp_path / "one.json"
     saved.write_text(
-        json.dumps([{"seed": seed.seed, "scenario": seed.scenario, "duration": 1.0,
-                     "n_vehicles": 20}])
+        json.dumps([{"seed": seed.seed, "scenario": seed.scenario, "generator": "v2",
+                     "duration": 1.0, "n_vehicles": 20}])
     )  # fmt: skip
     again = replay(saved).outcomes[0]
     assert again == seed
@@ -32,10 +34,13 @@ def test_short_campaign_has_no_conflict_and_replays_bit_for_bit(tmp_path):
 
 @pytest.mark.slow
 def test_campaign_of_200_seeds_has_zero_collisions_and_zero_road_departures(tmp_path):
-    """200 seeded scenarios (2 s each, the CI budget; ``python -m roadtrain.tsp.campaign``
-    style runs of 10,000 use the same function). The tractor-only checker's misses are
-    counted (reported, not asserted: they depend on the traffic drawn)."""
-    campaign = safety_campaign(range(200), duration=2.0, failures_file=tmp_path / "failed.json")
+    """200 seeded ``random-highway-v2`` scenarios (2 s each, the CI budget; ``python -m
+    roadtrain.tsp.campaign`` style runs of 10,000 use the same function). The tractor-only
+    checker's misses are counted (reported, not asserted: they depend on the traffic drawn)."""
+    campaign = safety_campaign(
+        range(200), duration=2.0, failures_file=tmp_path / "failed.json", generator="v2"
+    )
+    assert all(o.scenario.startswith("random-highway-v2-") for o in campaign.outcomes)
     assert campaign.failures == (), [o.seed for o in campaign.failures]
     missed, checked = campaign.tractor_only_missed()
     assert checked >= 200 * 20 * 5
