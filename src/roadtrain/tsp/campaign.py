@@ -33,7 +33,14 @@ import numpy as np
 
 from roadtrain.errors import RoadtrainValidationError
 from roadtrain.tsp.config import TSPConfig
-from roadtrain.tsp.gaps import SIMULATOR_STUDY, RecordingTraffic, accepted_gaps, gap_table
+from roadtrain.tsp.gaps import (
+    SIMULATOR_STUDY,
+    RecordingTraffic,
+    accepted_gaps,
+    crossing_gaps,
+    gap_row,
+    gap_table,
+)
 from roadtrain.tsp.predictor import CycleResult
 from roadtrain.tsp.scenarios import Scenario, random_scenario, run
 from roadtrain.tsp.tractor_only import judge_tractor_only
@@ -62,7 +69,9 @@ class SeedOutcome:
     tractor-only arbiter would have driven has such a conflict (``cycles`` in all); the
     every-unit check catches every one of them. ``lead_gaps``/``lag_gaps`` are the time gaps
     accepted at each lane-change start (:mod:`roadtrain.tsp.gaps`; ``inf``: nobody that way),
-    ``lane_change_speeds`` the subject's speed then.
+    ``lane_change_speeds`` the subject's speed then; ``crossing_lag_gaps`` the lag gaps when the
+    rearmost unit's body entered the target lane (where the lag-gap constraint is judged;
+    :func:`~roadtrain.tsp.gaps.crossing_gaps`), ``crossing_speeds`` the subject's speed then.
     """
 
     seed: int
@@ -82,6 +91,8 @@ class SeedOutcome:
     lead_gaps: tuple[float, ...] = field(default=(), metadata={"unit": "s"})
     lag_gaps: tuple[float, ...] = field(default=(), metadata={"unit": "s"})
     lane_change_speeds: tuple[float, ...] = field(default=(), metadata={"unit": "m/s"})
+    crossing_lag_gaps: tuple[float, ...] = field(default=(), metadata={"unit": "s"})
+    crossing_speeds: tuple[float, ...] = field(default=(), metadata={"unit": "m/s"})
 
     @property
     def failed(self) -> bool:
@@ -136,8 +147,9 @@ class CampaignResult:
         ]  # fmt: skip
 
     def gap_table(self) -> list[dict[str, Any]]:
-        """The lead and lag gaps accepted at every lane-change start of the campaign, beside the
-        simulator study's LVC drivers (:func:`roadtrain.tsp.gaps.gap_table`)."""
+        """The lead and lag gaps accepted at every lane-change start of the campaign, and the lag
+        gaps at every lane crossing (``lag at crossing``), beside the simulator study's LVC
+        drivers (:func:`roadtrain.tsp.gaps.gap_table`)."""
         from roadtrain.tsp.gaps import AcceptedGap
 
         gaps = [
@@ -146,7 +158,11 @@ class CampaignResult:
             for o in self.outcomes
             for a, b, v in zip(o.lead_gaps, o.lag_gaps, o.lane_change_speeds, strict=True)
         ]  # fmt: skip
-        return gap_table(gaps)
+        crossing = [g for o in self.outcomes for g in o.crossing_lag_gaps]
+        speeds = [v for o in self.outcomes for v in o.crossing_speeds]
+        return gap_table(gaps) + [
+            gap_row("lag at crossing", crossing, speeds, SIMULATOR_STUDY["lag_s"])
+        ]
 
     def table(self) -> list[dict[str, Any]]:
         """One record per seed (for a DataFrame or a printed table)."""
@@ -189,9 +205,9 @@ def drive_seed(
         if own and hasattr(inner, "close"):
             inner.close()
     lane_ids = scn.samples().lane_ids
-    gaps = accepted_gaps(
-        scn.road, result.chosen, [lane_ids[int(k)] for k in result.lane], recorder.records
-    )
+    targets = [lane_ids[int(k)] for k in result.lane]
+    gaps = accepted_gaps(scn.road, result.chosen, targets, recorder.records)
+    crossings = crossing_gaps(scn.road, result.chosen, targets, recorder.records)
     log = result.log
     missed = sum(
         1
@@ -217,6 +233,8 @@ def drive_seed(
         lead_gaps=tuple(g.lead_gap for g in gaps),
         lag_gaps=tuple(g.lag_gap for g in gaps),
         lane_change_speeds=tuple(g.speed for g in gaps),
+        crossing_lag_gaps=tuple(g.lag_gap for g in crossings),
+        crossing_speeds=tuple(g.speed for g in crossings),
     )
     return outcome, result
 
@@ -267,7 +285,16 @@ def replay(failures_file: Path, *, config: TSPConfig | None = None) -> CampaignR
     return CampaignResult(tuple(outcomes))
 
 
-_TUPLES = ("manoeuvres", "lead_gaps", "lag_gaps", "lane_change_speeds")
+_TUPLES = (
+    "manoeuvres",
+    "lead_gaps",
+    "lag_gaps",
+    "lane_change_speeds",
+    "crossing_lag_gaps",
+    "crossing_speeds",
+)
+#: Columns added after campaigns were first recorded: absent (or NaN) in older rows.
+_LATER = ("crossing_lag_gaps", "crossing_speeds")
 
 
 def outcome_row(outcome: SeedOutcome) -> dict[str, Any]:
@@ -284,6 +311,8 @@ def outcome_from_row(row: Mapping[Any, Any]) -> SeedOutcome:
     names = [f.name for f in fields(SeedOutcome)]
     values: dict[str, Any] = {}
     for name in names:
+        if name in _LATER and (name not in row or not isinstance(row[name], str)):
+            continue  # a row recorded before the column existed: the field's default
         value = row[name]
         if name in _TUPLES:
             parts = [p for p in str(value).split(",") if p]

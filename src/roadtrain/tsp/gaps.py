@@ -41,7 +41,9 @@ __all__ = [
     "AcceptedGap",
     "RecordingTraffic",
     "accepted_gaps",
+    "crossing_gaps",
     "gap_at",
+    "gap_row",
     "gap_table",
 ]
 
@@ -165,9 +167,8 @@ def accepted_gaps(
             "records", len(records), f"need one per cycle ({len(chosen)} chosen)"
         )
     out = []
-    for i, m in enumerate(chosen):
-        if m not in _LANE_CHANGES or (i > 0 and chosen[i - 1] == m):
-            continue
+    for i in _starts(chosen):
+        m = chosen[i]
         snap, subject = records[i]
         if subject is None:
             continue
@@ -175,27 +176,82 @@ def accepted_gaps(
     return out
 
 
+def _starts(chosen: Sequence[str]) -> list[int]:
+    return [
+        i for i, m in enumerate(chosen) if m in _LANE_CHANGES and not (i > 0 and chosen[i - 1] == m)
+    ]
+
+
+def _rear_in_lane(road: Road, subject: SubjectVehicle, lane: int) -> bool:
+    """Whether a corner of the subject's rearmost unit's body lies in lane ``lane``."""
+    b = subject.boxes[-1]
+    corners = corners_of_boxes(np.array([b.x, b.y, b.heading, b.length, b.width]))
+    s, d = road.to_frenet(corners[:, 0], corners[:, 1])
+    return bool(np.any(np.asarray(road.lane_at_frenet(s, d)) == int(lane)))
+
+
+def crossing_gaps(
+    road: Road,
+    chosen: Sequence[str],
+    target_lanes: Sequence[int],
+    records: Sequence[tuple[TrafficSnapshot, SubjectVehicle | None]],
+) -> list[AcceptedGap]:
+    """The gaps at the **lane crossing** of every lane change: the first cycle after its start
+    at which a corner of the rearmost unit's body is in the target lane (ground truth: the
+    recorded subject and snapshot), which is where the lag-gap constraint
+    (:mod:`roadtrain.tsp.lag_gap`) is judged. A lane change given up first (aborted, another
+    one started, the target changed) has no crossing and no entry. Arguments as
+    :func:`accepted_gaps`."""
+    if not len(chosen) == len(target_lanes) == len(records):
+        raise RoadtrainValidationError(
+            "records", len(records), f"need one per cycle ({len(chosen)} chosen)"
+        )
+    out = []
+    starts = _starts(chosen)
+    for k, i0 in enumerate(starts):
+        target = int(target_lanes[i0])
+        end = starts[k + 1] if k + 1 < len(starts) else len(chosen)
+        for i in range(i0, end):
+            if i > i0 and (chosen[i] == "abort" or int(target_lanes[i]) != target):
+                break
+            snap, subject = records[i]
+            if subject is not None and _rear_in_lane(road, subject, target):
+                out.append(
+                    gap_at(road, snap, subject, target, time=snap.time, manoeuvre=chosen[i0])
+                )
+                break
+    return out
+
+
+def gap_row(
+    name: str, values: Sequence[float], speeds: Sequence[float], study: float
+) -> dict[str, Any]:
+    """One row of :func:`gap_table`: count, the least, median and mean finite gap [s], the
+    mean speed [m/s] and the study's figure [s]."""
+    v = np.array(values, dtype=float)
+    finite = v[np.isfinite(v)]
+    sp = np.array(speeds, dtype=float)
+    return {
+        "gap": name,
+        "lane_changes": int(v.size),
+        "with_user": int(finite.size),
+        "min_s": float(np.min(finite)) if finite.size else math.nan,
+        "median_s": float(np.median(finite)) if finite.size else math.nan,
+        "mean_s": float(np.mean(finite)) if finite.size else math.nan,
+        "mean_speed_mps": float(np.mean(sp)) if sp.size else math.nan,
+        "study_s": study,
+        "study_speed_mps": SIMULATOR_STUDY["speed_mps"],
+    }
+
+
 def gap_table(gaps: Sequence[AcceptedGap]) -> list[dict[str, Any]]:
     """The accepted gaps beside the simulator study's LVC drivers: one row per gap (lead, lag)
     with the count of lane changes, the least, median and mean of the finite gaps [s], the share
     with no road user in the target lane that way, the TSP's mean speed [m/s] and the study's
     figure."""
-    rows = []
-    for name in ("lead", "lag"):
-        values = np.array([getattr(g, f"{name}_gap") for g in gaps], dtype=float)
-        finite = values[np.isfinite(values)]
-        speeds = np.array([g.speed for g in gaps], dtype=float)
-        rows.append(
-            {
-                "gap": name,
-                "lane_changes": int(values.size),
-                "with_user": int(finite.size),
-                "min_s": float(np.min(finite)) if finite.size else math.nan,
-                "median_s": float(np.median(finite)) if finite.size else math.nan,
-                "mean_s": float(np.mean(finite)) if finite.size else math.nan,
-                "mean_speed_mps": float(np.mean(speeds)) if speeds.size else math.nan,
-                "study_s": SIMULATOR_STUDY[f"{name}_s"],
-                "study_speed_mps": SIMULATOR_STUDY["speed_mps"],
-            }
-        )
-    return rows
+    speeds = [g.speed for g in gaps]
+    return [
+        gap_row(name, [getattr(g, f"{name}_gap") for g in gaps], speeds,
+                SIMULATOR_STUDY[f"{name}_s"])
+        for name in ("lead", "lag")
+    ]  # fmt: skip

@@ -4,6 +4,7 @@ tractor-box-only checker's misses counted; failing seeds replay."""
 from __future__ import annotations
 
 import json
+from dataclasses import replace
 
 import numpy as np
 import pytest
@@ -47,7 +48,7 @@ def test_campaign_of_200_seeds_has_zero_collisions_and_zero_road_departures(tmp_
     assert 0 <= missed <= checked
 
 
-def _outcome(seed, *, conflicts, missed, lead, lag, speeds, collided=False):
+def _outcome(seed, *, conflicts, missed, lead, lag, speeds, collided=False, crossing=()):
     from roadtrain.tsp.campaign import SeedOutcome
 
     return SeedOutcome(
@@ -56,6 +57,7 @@ def _outcome(seed, *, conflicts, missed, lead, lag, speeds, collided=False):
         tractor_only_missed=missed, manoeuvres=("follow",), cycles=10,
         tractor_only_conflicts=conflicts, tractor_only_worst_gap=-0.5 * conflicts,
         every_unit_worst_gap=1.0, lead_gaps=lead, lag_gaps=lag, lane_change_speeds=speeds,
+        crossing_lag_gaps=crossing, crossing_speeds=tuple(20.0 for _ in crossing),
     )  # fmt: skip
 
 
@@ -64,16 +66,19 @@ def test_checker_and_gap_tables_add_up_the_seeds():
 
     inf = float("inf")
     campaign = CampaignResult((
-        _outcome(0, conflicts=1, missed=3, lead=(1.0, 2.0), lag=(0.5, inf), speeds=(20.0, 22.0)),
+        _outcome(0, conflicts=1, missed=3, lead=(1.0, 2.0), lag=(0.5, inf), speeds=(20.0, 22.0),
+                 crossing=(0.9, inf)),
         _outcome(1, conflicts=0, missed=0, lead=(), lag=(), speeds=()),
         _outcome(2, conflicts=2, missed=4, lead=(3.0,), lag=(1.5,), speeds=(18.0,),
-                 collided=True),
+                 collided=True, crossing=(1.5,)),
     ))  # fmt: skip
     every, tractor = campaign.checker_table()
     assert every["missed_cycles"] == 0 and every["cycles"] == 30 and every["candidates"] == 180
     assert tractor["missed_cycles"] == 3 and tractor["missed_candidates"] == 7
     assert tractor["seeds_missed"] == 2 and tractor["least_gap_driven_m"] == -1.0
-    lead, lag = campaign.gap_table()
+    lead, lag, crossing = campaign.gap_table()
+    assert crossing["lane_changes"] == 3 and crossing["with_user"] == 2
+    assert crossing["min_s"] == 0.9 and crossing["mean_s"] == 1.2 and crossing["study_s"] == 0.83
     assert lead["lane_changes"] == 3 and lead["median_s"] == 2.0 and lead["study_s"] == 0.85
     assert lag["with_user"] == 2 and lag["mean_s"] == 1.0 and lag["study_s"] == 0.83
     assert lead["mean_speed_mps"] == 20.0
@@ -87,3 +92,8 @@ def test_checker_and_gap_tables_add_up_the_seeds():
         row.update(seed=float(o.seed), cycles=float(o.cycles), collided=np.bool_(o.collided))
         again = outcome_from_row(row)
         assert again == o and isinstance(again.seed, int) and isinstance(again.collided, bool)
+        # a row recorded before the crossing columns existed reads back with them empty
+        old = outcome_row(o)
+        del old["crossing_lag_gaps"]
+        old["crossing_speeds"] = float("nan")
+        assert outcome_from_row(old) == replace(o, crossing_lag_gaps=(), crossing_speeds=())

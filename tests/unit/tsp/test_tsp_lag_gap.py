@@ -167,7 +167,7 @@ def test_overtake_changes_back_with_the_lag_gap_at_the_crossing():
     boxes and the truck's snapshot, ``gaps.gap_at``), the truck is at least the limit behind.
     Measured: 0.836 s at the crossing (0 s at the decision: the truck is still beside the
     trailers then, as it may be: the crossing comes about 3.8 s later)."""
-    from roadtrain.tsp.gaps import RecordingTraffic, gap_at
+    from roadtrain.tsp.gaps import RecordingTraffic, crossing_gaps, gap_at
     from roadtrain.tsp.scenarios import SCENARIOS, run
 
     scn = SCENARIOS["overtake-v1"]
@@ -190,3 +190,9 @@ def test_overtake_changes_back_with_the_lag_gap_at_the_crossing():
     gap = gap_at(scn.road, snap, subject, -2)
     assert np.isfinite(gap.lag_gap) and gap.lag_speed == pytest.approx(16.0, abs=0.1)
     assert gap.lag_gap >= TSPConfig().lag_time_gap - 0.01  # one 0.1 s cycle of closing in
+    # the campaign's crossing_gaps (lane lookup) finds the same cycle as the border scan here
+    ids = scn.samples().lane_ids
+    crossings = crossing_gaps(scn.road, chosen, [ids[int(k)] for k in result.lane], rec.records)
+    assert len(crossings) == 2  # out to the left (nobody behind), back to the right
+    assert np.isinf(crossings[0].lag_gap)
+    assert crossings[1].lag_gap == gap.lag_gap
