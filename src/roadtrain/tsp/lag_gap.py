@@ -55,13 +55,13 @@ V_MIN = 1.0
 
 
 @njit
-def _extent(params, box, guess):  # type: ignore[no-untyped-def]
-    """``(s_lo, s_hi, d_lo, d_hi, index)`` of the body box ``(x, y, heading, length, width)`` in
-    the road frame of ``params`` (the box rotated by its heading relative to the road)."""
-    s, d, idx = _localise(params, box[0], box[1], guess)
-    rel = box[2] - _interp(params, C_H, s)
-    hl = 0.5 * box[3]
-    hw = 0.5 * box[4]
+def _extent(params, x, y, heading, length, width, guess):  # type: ignore[no-untyped-def]
+    """``(s_lo, s_hi, d_lo, d_hi, index)`` of the body box centred at ``(x, y)`` in the road
+    frame of ``params`` (the box rotated by its heading relative to the road)."""
+    s, d, idx = _localise(params, x, y, guess)
+    rel = heading - _interp(params, C_H, s)
+    hl = 0.5 * length
+    hw = 0.5 * width
     ds = hl * abs(math.cos(rel)) + hw * abs(math.sin(rel))
     dd = hl * abs(math.sin(rel)) + hw * abs(math.cos(rel))
     return s - ds, s + ds, d - dd, d + dd, idx
@@ -69,7 +69,7 @@ def _extent(params, box, guess):  # type: ignore[no-untyped-def]
 
 @njit
 def lag_margins_kernel(  # type: ignore[no-untyped-def]
-    params, rear_boxes, users, speed, target_final, limit, v_min, out, crossing
+    params, rear_boxes, users, speed, target_final, limit, v_min, stretched, out, crossing
 ):
     """Fill ``out (C, T)`` with the lag-gap margins [s] and ``crossing (C,)`` with each
     candidate's crossing step (-1: none), in place.
@@ -89,6 +89,10 @@ def lag_margins_kernel(  # type: ignore[no-untyped-def]
         Lane row each candidate ends in, ``(C,)`` (row 0 the rightmost lane).
     limit, v_min
         The least lag time gap [s] and the least speed the lag distance is divided by [m/s].
+    stretched
+        The time [s] by which the user boxes are stretched forward at their speed
+        (:func:`~roadtrain.tsp.traffic_forecast.stretch`), taken off here: the lag gap is
+        measured to the true front bumpers.
     """
     n_c, n_t = rear_boxes.shape[0], rear_boxes.shape[1]
     n_u = users.shape[2]
@@ -106,7 +110,8 @@ def lag_margins_kernel(  # type: ignore[no-untyped-def]
         for t in range(n_t):
             if not math.isfinite(rear_boxes[c, t, 0]):
                 break
-            lo, hi, d_lo, d_hi, guess = _extent(params, rear_boxes[c, t], guess)
+            b = rear_boxes[c, t]
+            lo, hi, d_lo, d_hi, guess = _extent(params, b[0], b[1], b[2], b[3], b[4], guess)
             s_mid = 0.5 * (lo + hi)
             right = _lane_centre(params, k, s_mid) - 0.5 * _lane_width(params, k, s_mid)
             left = _lane_centre(params, k, s_mid) + 0.5 * _lane_width(params, k, s_mid)
@@ -129,7 +134,17 @@ def lag_margins_kernel(  # type: ignore[no-untyped-def]
             box = users[cu, tc, n]
             if not math.isfinite(box[0]):
                 continue
-            u_lo, u_hi, ud_lo, ud_hi, _ = _extent(params, box, guess)
+            v = speed[cu, tc, n]
+            extra = v * stretched  # the inverse of ``stretch``
+            u_lo, u_hi, ud_lo, ud_hi, _ = _extent(
+                params,
+                box[0] - 0.5 * extra * math.cos(box[2]),
+                box[1] - 0.5 * extra * math.sin(box[2]),
+                box[2],
+                box[3] - extra,
+                box[4],
+                guess,
+            )
             s_mid = 0.5 * (u_lo + u_hi)
             right = _lane_centre(params, k, s_mid) - 0.5 * _lane_width(params, k, s_mid)
             left = _lane_centre(params, k, s_mid) + 0.5 * _lane_width(params, k, s_mid)
@@ -137,7 +152,7 @@ def lag_margins_kernel(  # type: ignore[no-untyped-def]
                 continue  # not in the target lane
             if u_lo >= s_hi:
                 continue  # ahead of the rear unit: a lead, not a lag vehicle
-            gap = (s_lo - u_hi) / max(speed[cu, tc, n], v_min)
+            gap = (s_lo - u_hi) / max(v, v_min)
             worst = min(worst, gap)
         out[c, tc] = worst - limit
 
@@ -175,7 +190,7 @@ def lag_gap_margins(
     n_c, n_t = unit_boxes.shape[:2]
     out = np.empty((n_c, n_t))
     crossing = np.empty(n_c, dtype=np.int64)
-    rear = np.ascontiguousarray(unit_boxes[:, :, -1, :], dtype=float)
+    rear = unit_boxes[:, :, -1, :]
     u = np.asarray(users, dtype=float)
     if speed is None or u.shape[-2] == 0:
         u = np.zeros((1, n_t, 0, 5))
@@ -185,12 +200,6 @@ def lag_gap_margins(
         if u.ndim == 3:
             u = u[None]
             v = v[None]
-        if stretched > 0.0:  # back to the true bodies (the inverse of ``stretch``)
-            extra = v * stretched
-            u = np.array(u, dtype=float)
-            u[..., 0] -= 0.5 * extra * np.cos(u[..., 2])
-            u[..., 1] -= 0.5 * extra * np.sin(u[..., 2])
-            u[..., 3] -= extra
     lag_margins_kernel(
         params,
         rear,
@@ -199,6 +208,7 @@ def lag_gap_margins(
         np.ascontiguousarray(target_final, dtype=np.int64),
         float(limit),
         V_MIN,
+        float(stretched),
         out,
         crossing,
     )
