@@ -50,7 +50,8 @@ def drive_command(
     scenario: str = typer.Argument(
         ...,
         help="Scenario id (overtake-v1, blind-spot-right-v1, fast-approach-v1, cut-in-v1, "
-        "dense-v1, overtake-sumo-v1, cut-in-sumo-v1, random-highway-v1-seed<N>, county-road).",
+        "dense-v1, overtake-sumo-v1, cut-in-sumo-v1, random-highway-v1-seed<N>, "
+        "random-highway-v2-seed<N>, county-road).",
     ),
     combination: str = typer.Option("a_double_6x4", help="Shipped combination name."),
     plant: PlantChoice = typer.Option(PlantChoice.one_track, help="Plant model."),

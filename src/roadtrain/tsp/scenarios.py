@@ -18,6 +18,11 @@ id                        situation                                             
 ``overtake-sumo-v1``      ``overtake-v1`` with the traffic driven by SUMO               lane change
 ``cut-in-sumo-v1``        ``cut-in-v1`` with the traffic driven by SUMO (TraCI          e-brake
                           commands: lane change over 1.5 s, then 5 m/s^2 to a stop)
+``random-highway-v1-``    seeded random highway (:func:`random_highway`): traffic       no conflict
+``seed<N>``               ahead, a cut-in from the left, a braking leader
+``random-highway-v2-``    seeded random highway (:func:`random_highway_v2`): traffic    no conflict
+``seed<N>``               ahead, behind and beside, a cut-in from either side, a
+                          braking leader, a fast approach from behind
 ========================  ============================================================  ===========
 
 The SUMO scenarios need the ``sumo`` extra (libsumo); their backend is closed after the run.
