@@ -248,9 +248,7 @@ def tsp_safety(**params: Any) -> Row:
     """One seeded random highway scenario driven by the traffic situation prediction."""
     from roadtrain.tsp.campaign import outcome_row, safety_campaign
 
-    _check_known(
-        params, {"seed", "duration", "n_vehicles", "generator"}, RunKind.TSP_SAFETY.value
-    )
+    _check_known(params, {"seed", "duration", "n_vehicles", "generator"}, RunKind.TSP_SAFETY.value)
     if "seed" not in params:
         raise RoadtrainValidationError("seed", None, "tsp-safety runs need a seed")
     outcome = safety_campaign(

@@ -409,8 +409,10 @@ def main(argv: list[str] | None = None) -> None:
             tuple(drive_seed(scenario(name.strip()))[0] for name in args.scenarios.split(","))
         )
         for o in campaign.outcomes:
-            print(f"{o.scenario}: lead gaps {o.lead_gaps} s, lag gaps {o.lag_gaps} s, "
-                  f"tractor-only missed cycles {o.tractor_only_conflicts}")  # fmt: skip
+            print(f"{o.scenario}: {'/'.join(o.manoeuvres)}; at the starts: lead gaps "
+                  f"{o.lead_gaps} s, lag gaps {o.lag_gaps} s; lag gaps at the crossings "
+                  f"{o.crossing_lag_gaps} s; least gap {o.min_gap:.3f} m; tractor-only missed "
+                  f"cycles {o.tractor_only_conflicts} of {o.cycles}")  # fmt: skip
     elif args.table is not None:
         campaign = read_campaign(args.table)
         records = [

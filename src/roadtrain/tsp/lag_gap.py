@@ -10,16 +10,22 @@ measured an accepted lag gap of about 0.83 s at 17.3 m/s; that is the default li
 
 Definitions (those of :mod:`roadtrain.tsp.gaps`, measured along the road, Frenet station ``s``)
 at the **crossing step** ``t_c`` of a candidate: the first prediction step at which any corner
-of the rearmost unit's body lies in the candidate's final lane, when none did at the first step
-(a candidate that stays in its lane, or whose rear unit is already in the target lane now, has
-no crossing and no lag-gap margin). At ``t_c``, a road user box counts when it overlaps the
-target lane laterally and its rear is behind the front of the rearmost unit (beside or behind
-it). Its lag gap [s] is::
+of the rearmost unit's body lies in the candidate's final lane. A candidate that stays in its
+lane has no crossing and no lag-gap margin. When the rear unit is in the target lane already
+now (a lane change under way, or one started while the trailers are still swinging back from an
+abort), a candidate that *starts* the lane change is judged now (``t_c = 0``: it must not start
+with a road user too close behind), while one that goes on with a change under way, or aborts
+it, is not judged (its crossing is past; the gap constraint still guards the bodies). At
+``t_c``, a road user box counts when it overlaps the target lane laterally and its rear is
+behind the subject's front (the most forward corner of the first unit): behind the combination,
+or beside any of its units, as :mod:`roadtrain.tsp.gaps` counts a road user alongside. Its lag
+gap [s] is::
 
     g = (s_rear_subject - s_front_user) / max(v_user, V_MIN)
 
-(negative when it is beside the rear unit), with ``s_rear_subject`` the rearmost corner of the
-rear unit and ``v_user`` the road user's predicted speed at ``t_c``. The margin at ``t_c`` is
+(negative when it is beside the combination: nobody may be alongside in the target lane when
+the rear unit crosses into it), with ``s_rear_subject`` the rearmost corner of the rear unit
+and ``v_user`` the road user's predicted speed at ``t_c``. The margin at ``t_c`` is
 ``min over users of g - limit`` [s]; at every other step, and with no road user beside or behind
 in the target lane, it is ``+inf`` (no lag vehicle: the constraint does not bind).
 
@@ -69,7 +75,18 @@ def _extent(params, x, y, heading, length, width, guess):  # type: ignore[no-unt
 
 @njit
 def lag_margins_kernel(  # type: ignore[no-untyped-def]
-    params, rear_boxes, users, speed, target_final, limit, v_min, stretched, out, crossing
+    params,
+    rear_boxes,
+    front_boxes,
+    users,
+    speed,
+    target_final,
+    starts,
+    limit,
+    v_min,
+    stretched,
+    out,
+    crossing,
 ):
     """Fill ``out (C, T)`` with the lag-gap margins [s] and ``crossing (C,)`` with each
     candidate's crossing step (-1: none), in place.
@@ -78,8 +95,8 @@ def lag_margins_kernel(  # type: ignore[no-untyped-def]
     ----------
     params
         The driver row of the cycle (its road block).
-    rear_boxes
-        The rearmost unit's body box per candidate and step, ``(C, T, 5)``.
+    rear_boxes, front_boxes
+        The rearmost and the first unit's body box per candidate and step, ``(C, T, 5)``.
     users
         Road user boxes ``(Cu, T, N, 5)``; ``Cu`` is 1 (one forecast for all candidates) or
         ``C`` (a forecast per candidate). Boxes with a non-finite centre are absent.
@@ -87,6 +104,9 @@ def lag_margins_kernel(  # type: ignore[no-untyped-def]
         Each box's road user's speed ``(Cu, T, N)`` [m/s].
     target_final
         Lane row each candidate ends in, ``(C,)`` (row 0 the rightmost lane).
+    starts
+        Whether each candidate starts a lane change, ``(C,)`` (judged at step 0 when its rear
+        unit is in the target lane already).
     limit, v_min
         The least lag time gap [s] and the least speed the lag distance is divided by [m/s].
     stretched
@@ -116,9 +136,9 @@ def lag_margins_kernel(  # type: ignore[no-untyped-def]
             right = _lane_centre(params, k, s_mid) - 0.5 * _lane_width(params, k, s_mid)
             left = _lane_centre(params, k, s_mid) + 0.5 * _lane_width(params, k, s_mid)
             inside = d_hi > right and d_lo < left
-            if t == 0:
+            if t == 0 and not (inside and starts[c]):
                 if inside:
-                    break  # already in the target lane now: no crossing ahead
+                    break  # a change under way is already in the target lane: no crossing
                 continue
             if inside:
                 tc = t
@@ -128,6 +148,8 @@ def lag_margins_kernel(  # type: ignore[no-untyped-def]
         if tc < 0:
             continue
         crossing[c] = tc
+        f = front_boxes[c, tc]
+        _, s_front, _, _, _ = _extent(params, f[0], f[1], f[2], f[3], f[4], guess)
         cu = c if n_cu > 1 else 0
         worst = math.inf
         for n in range(n_u):
@@ -150,8 +172,8 @@ def lag_margins_kernel(  # type: ignore[no-untyped-def]
             left = _lane_centre(params, k, s_mid) + 0.5 * _lane_width(params, k, s_mid)
             if not (ud_hi > right and ud_lo < left):
                 continue  # not in the target lane
-            if u_lo >= s_hi:
-                continue  # ahead of the rear unit: a lead, not a lag vehicle
+            if u_lo >= max(s_front, s_hi):
+                continue  # ahead of the subject: a lead, not a lag vehicle
             gap = (s_lo - u_hi) / max(v, v_min)
             worst = min(worst, gap)
         out[c, tc] = worst - limit
@@ -165,6 +187,7 @@ def lag_gap_margins(
     target_final: NDArray[np.int64],
     limit: float,
     stretched: float = 0.0,
+    starts: NDArray[np.bool_] | None = None,
 ) -> tuple[FloatArray, NDArray[np.int64]]:
     """Lag-gap margins ``(C, T)`` [s] and crossing steps ``(C,)`` of every candidate (see the
     module docstring).
@@ -186,11 +209,14 @@ def lag_gap_margins(
         Lane row each candidate ends in ``(C,)``.
     limit
         The least lag time gap [s].
+    starts
+        Whether each candidate starts a lane change ``(C,)`` (default: none does).
     """
     n_c, n_t = unit_boxes.shape[:2]
     out = np.empty((n_c, n_t))
     crossing = np.empty(n_c, dtype=np.int64)
     rear = unit_boxes[:, :, -1, :]
+    front = unit_boxes[:, :, 0, :]
     u = np.asarray(users, dtype=float)
     if speed is None or u.shape[-2] == 0:
         u = np.zeros((1, n_t, 0, 5))
@@ -203,9 +229,11 @@ def lag_gap_margins(
     lag_margins_kernel(
         params,
         rear,
+        front,
         np.ascontiguousarray(u),
         np.ascontiguousarray(v),
         np.ascontiguousarray(target_final, dtype=np.int64),
+        np.zeros(n_c, np.int64) if starts is None else np.asarray(starts, dtype=np.int64),
         float(limit),
         V_MIN,
         float(stretched),

@@ -339,6 +339,7 @@ class TrafficSituationPredictor:
         road = np.empty((n, n_t))
         corridor = np.empty((n, n_t))
         target_final = states[:, K.S_TARGET].astype(np.int64)
+        starts = np.array([c.manoeuvre.is_lane_change for c in cands])
         road_margins(
             base,
             np.ascontiguousarray(poses),
@@ -370,13 +371,13 @@ class TrafficSituationPredictor:
             )  # fmt: skip
             extra_timings["conditioned traffic"] = _time.perf_counter() - tic
             lag, _ = lag_gap_margins(base, boxes, user_boxes, speeds, target_final,
-                                     cfg.lag_time_gap, users.time_gap)  # fmt: skip
+                                     cfg.lag_time_gap, users.time_gap, starts)  # fmt: skip
             if cfg.time_gap > 0.0:
                 for c in range(n):
                     user_boxes[c] = self._lag_gap(user_boxes[c], speeds[c], boxes[0, :1])
         else:
             lag, _ = lag_gap_margins(base, boxes, users.boxes, users.speed, target_final,
-                                     cfg.lag_time_gap, users.time_gap)  # fmt: skip
+                                     cfg.lag_time_gap, users.time_gap, starts)  # fmt: skip
             if cfg.time_gap > 0.0 and users.speed is not None and users.n_boxes:
                 user_boxes = self._lag_gap(users.boxes, users.speed, boxes[0, :1])
         margins = check(

@@ -22,6 +22,7 @@ from roadtrain.driver import TwoPointDriver, straight_road
 from roadtrain.errors import RoadtrainValidationError
 from roadtrain.geometry import corners_of_boxes
 from roadtrain.tsp import CONSTRAINTS, Manoeuvre, TrafficSituationPredictor, TSPConfig, UserForecast
+from roadtrain.tsp.lag_gap import lag_gap_margins
 
 V80 = 80.0 / 3.6
 LAG = CONSTRAINTS.index("lag_gap")
@@ -150,14 +151,25 @@ def test_left_and_right_are_mirror_images(scene):
         )
 
 
-def test_a_truck_ahead_in_the_target_lane_is_not_a_lag_vehicle(scene):
-    """A truck whose rear is ahead of the rear unit's front is a lead, not a lag vehicle."""
+def test_a_truck_ahead_of_the_subject_is_a_lead_and_one_beside_the_tractor_counts(scene):
+    """A truck whose rear is ahead of the subject's front is a lead, not a lag vehicle; one
+    beside the tractor (ahead of the rear unit) when the rear unit crosses is alongside the
+    combination in the target lane: a negative lag gap, by the hand-computed margin."""
     tsp, x0, state, free = scene
     k = [c.manoeuvre for c in free.candidates].index(Manoeuvre.LANE_CHANGE_RIGHT)
-    front_of_rear_unit = float(corners_of_boxes(free.boxes[k, 0, -1])[:, 0].max())
-    users = _truck(free.times, -3, front_of_rear_unit + TRUCK_LENGTH + 30.0, V80)
+    front_now = float(corners_of_boxes(free.boxes[k, 0, 0])[:, 0].max())
+    rear_unit_front = float(corners_of_boxes(free.boxes[k, 0, -1])[:, 0].max())
+    users = _truck(free.times, -3, front_now + TRUCK_LENGTH + 5.0, V80)
     cycle = tsp.predict(x0, state, users)
     assert np.all(np.isinf(cycle.margins.values[k, LAG]))
+    # its rear 2 m ahead of the rear unit's front: beside the first semitrailer and the tractor
+    front0 = rear_unit_front + 2.0 + TRUCK_LENGTH
+    assert front0 - TRUCK_LENGTH < front_now
+    cycle = tsp.predict(x0, state, _truck(free.times, -3, front0, V80))
+    tc, rear = _crossing(cycle.boxes[k, :, -1], "right")
+    expected = (rear - (front0 + V80 * free.times[tc])) / V80 - 0.83
+    assert cycle.margins.values[k, LAG, tc] == pytest.approx(expected, abs=1e-9)
+    assert expected < -0.83
 
 
 @pytest.mark.slow
@@ -196,3 +208,35 @@ def test_overtake_changes_back_with_the_lag_gap_at_the_crossing():
     assert len(crossings) == 2  # out to the left (nobody behind), back to the right
     assert np.isinf(crossings[0].lag_gap)
     assert crossings[1].lag_gap == gap.lag_gap
+
+
+def test_a_start_with_the_rear_unit_already_in_the_target_lane_is_judged_now(scene):
+    """The rear unit's box already overlaps the target lane at the first step (trailers still
+    swinging back from an abort): a candidate that starts the lane change is judged at step 0,
+    by the hand-computed margin; one that goes on with a change under way is not judged."""
+    tsp, x0, state, free = scene
+    win, _ = tsp.window(state, float(x0[tsp.model.nq]))
+    row = tsp.driver_row(win, -2, ())
+    border = float(ROAD.lane_border_offset(-1, 0.0))  # middle lane (-2) | left lane (-1)
+    n_t = 3
+    rear = np.zeros((2, n_t, 1, 5))  # one unit: it is the first and the rearmost
+    rear[:, :, 0] = [300.0, border - 1.0, 0.0, 13.6, 2.6]  # its left edge 0.3 m over the line
+    rear[:, :, 0, 0] += 22.0 * 0.05 * np.arange(n_t)
+    truck = np.zeros((n_t, 1, 5))
+    truck[:, 0] = [
+        300.0 - 6.8 - 10.0 - 8.25,
+        float(ROAD.lane_centre_offset(-1, 0.0)),
+        0.0,
+        16.5,
+        2.55,
+    ]  # its front 10 m behind the rear unit's rear
+    truck[:, 0, 0] += 20.0 * 0.05 * np.arange(n_t)
+    speed = np.full((n_t, 1), 20.0)
+    left_row = win.lane_index(-1)
+    out, crossing = lag_gap_margins(
+        row, rear, truck, speed, np.array([left_row, left_row]), 0.83,
+        starts=np.array([True, False]),
+    )  # fmt: skip
+    assert crossing.tolist() == [0, -1]
+    assert out[0, 0] == pytest.approx(10.0 / 20.0 - 0.83, abs=1e-9)
+    assert np.all(np.isinf(out[0, 1:])) and np.all(np.isinf(out[1]))
