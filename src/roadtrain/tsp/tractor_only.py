@@ -5,8 +5,10 @@ Planners in the field check the prime mover's box against the traffic, not the t
 checker would, from the very predictions the every-unit check used:
 
 * the ``traffic_gap`` margin of every candidate is recomputed from the tractor's box only
-  (unit 0 of :attr:`~roadtrain.tsp.Margins.unit_gaps`, minus the same gap margin), every other
-  constraint is kept as it is;
+  (unit 0 of :attr:`~roadtrain.tsp.Margins.unit_gaps`, minus the same gap margin); the
+  ``lag_gap`` margin, judged when the *rearmost* unit's body enters the target lane
+  (:mod:`roadtrain.tsp.lag_gap`), is not seen either (a tractor-box check has no rear unit);
+  every other constraint is kept as it is;
 * the tractor-only arbiter picks the least-cost candidate it judges feasible (the same costs,
   hysteresis and request of :func:`~roadtrain.tsp.choose`; the emergency brake when none is);
 * a **missed conflict** is a cycle at which the candidate the tractor-only arbiter would have
@@ -30,6 +32,7 @@ from roadtrain.tsp.predictor import CycleResult
 __all__ = ["TractorOnlyJudgement", "judge_tractor_only"]
 
 _TRAFFIC = CONSTRAINTS.index("traffic_gap")
+_LAG = CONSTRAINTS.index("lag_gap")
 
 
 @dataclass(frozen=True, slots=True)
@@ -73,7 +76,7 @@ def judge_tractor_only(cycle: CycleResult, gap_margin: float) -> TractorOnlyJudg
     tractor = gaps[:, :, 0] - gap_margin  # (C, T)
     every_unit_bad = np.any(values[:, _TRAFFIC] < 0.0, axis=1)
     tractor_bad = np.any(tractor < 0.0, axis=1)
-    others = np.delete(values, _TRAFFIC, axis=1)
+    others = np.delete(values, [_TRAFFIC, _LAG], axis=1)
     others_bad = np.any(others < 0.0, axis=(1, 2))
     # rejected by the every-unit arbiter for a reason that is not a margin (not startable,
     # infeasible lane, non-finite prediction): the tractor-only arbiter rejects it too

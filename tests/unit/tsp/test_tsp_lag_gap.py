@@ -116,6 +116,19 @@ def test_truck_beside_the_trailers_makes_the_lane_change_infeasible(scene, side)
     assert cycle.choice.feasible[keep]
 
 
+def test_the_tractor_only_checker_does_not_see_the_lag_gap(scene):
+    """Acceptance 5 stays a tractor-box check: the lag gap of the rear unit is none of its
+    business, so with the truck beside the trailers it passes the right lane change (its
+    tractor box stays clear of the truck) and counts that trailer conflict as missed."""
+    from roadtrain.tsp.tractor_only import judge_tractor_only
+
+    cycle, k, _, _ = _run(scene, "right", -(0.5 * TRUCK_LENGTH + 3.0) / V80)
+    gaps = cycle.margins.unit_gaps[k]
+    assert np.min(gaps[:, 0]) > 0.5 and np.min(gaps) < 0.5  # tractor clear, a trailer not
+    judged = judge_tractor_only(cycle, 0.5)
+    assert judged.candidates_missed >= 1
+
+
 @pytest.mark.parametrize("side", ["right", "left"])
 def test_truck_0_7_s_behind_is_caught_only_by_the_lag_gap(scene, side):
     """0.7 s behind (below the 0.83 s limit): no body overlap, the gap margin (with the users'
