@@ -1,7 +1,10 @@
 """Safety campaign: seeded random highway scenarios driven by the TSP (issue 14, acceptance 4-5).
 
-Every seed is a :func:`~roadtrain.tsp.scenarios.random_highway` scenario (density, speeds, a
-cut-in, a braking leader). The campaign records, per seed, collisions of any unit of the subject
+Every seed is a random highway scenario of a versioned generator (density, speeds, a cut-in, a
+braking leader): ``v2`` (:func:`~roadtrain.tsp.scenarios.random_highway_v2`, the default: road
+users behind and beside the subject too, a fast approach from behind, no event in a lane that
+does not exist) or ``v1`` (:func:`~roadtrain.tsp.scenarios.random_highway`, kept as it was so
+that its seeds replay). The campaign records, per seed, collisions of any unit of the subject
 vehicle (ground truth: plant unit boxes against the traffic's boxes after every cycle), road
 departures, the worst margins, the lead and lag gaps accepted at every lane-change start
 (:mod:`roadtrain.tsp.gaps`, next to the simulator study's LVC drivers), and the same cycles judged
@@ -30,9 +33,16 @@ import numpy as np
 
 from roadtrain.errors import RoadtrainValidationError
 from roadtrain.tsp.config import TSPConfig
-from roadtrain.tsp.gaps import SIMULATOR_STUDY, RecordingTraffic, accepted_gaps, gap_table
+from roadtrain.tsp.gaps import (
+    SIMULATOR_STUDY,
+    RecordingTraffic,
+    accepted_gaps,
+    crossing_gaps,
+    gap_row,
+    gap_table,
+)
 from roadtrain.tsp.predictor import CycleResult
-from roadtrain.tsp.scenarios import Scenario, random_highway, run
+from roadtrain.tsp.scenarios import Scenario, random_scenario, run
 from roadtrain.tsp.tractor_only import judge_tractor_only
 
 __all__ = [
@@ -59,7 +69,9 @@ class SeedOutcome:
     tractor-only arbiter would have driven has such a conflict (``cycles`` in all); the
     every-unit check catches every one of them. ``lead_gaps``/``lag_gaps`` are the time gaps
     accepted at each lane-change start (:mod:`roadtrain.tsp.gaps`; ``inf``: nobody that way),
-    ``lane_change_speeds`` the subject's speed then.
+    ``lane_change_speeds`` the subject's speed then; ``crossing_lag_gaps`` the lag gaps when the
+    rearmost unit's body entered the target lane (where the lag-gap constraint is judged;
+    :func:`~roadtrain.tsp.gaps.crossing_gaps`), ``crossing_speeds`` the subject's speed then.
     """
 
     seed: int
@@ -79,6 +91,8 @@ class SeedOutcome:
     lead_gaps: tuple[float, ...] = field(default=(), metadata={"unit": "s"})
     lag_gaps: tuple[float, ...] = field(default=(), metadata={"unit": "s"})
     lane_change_speeds: tuple[float, ...] = field(default=(), metadata={"unit": "m/s"})
+    crossing_lag_gaps: tuple[float, ...] = field(default=(), metadata={"unit": "s"})
+    crossing_speeds: tuple[float, ...] = field(default=(), metadata={"unit": "m/s"})
 
     @property
     def failed(self) -> bool:
@@ -133,8 +147,9 @@ class CampaignResult:
         ]  # fmt: skip
 
     def gap_table(self) -> list[dict[str, Any]]:
-        """The lead and lag gaps accepted at every lane-change start of the campaign, beside the
-        simulator study's LVC drivers (:func:`roadtrain.tsp.gaps.gap_table`)."""
+        """The lead and lag gaps accepted at every lane-change start of the campaign, and the lag
+        gaps at every lane crossing (``lag at crossing``), beside the simulator study's LVC
+        drivers (:func:`roadtrain.tsp.gaps.gap_table`)."""
         from roadtrain.tsp.gaps import AcceptedGap
 
         gaps = [
@@ -143,7 +158,11 @@ class CampaignResult:
             for o in self.outcomes
             for a, b, v in zip(o.lead_gaps, o.lag_gaps, o.lane_change_speeds, strict=True)
         ]  # fmt: skip
-        return gap_table(gaps)
+        crossing = [g for o in self.outcomes for g in o.crossing_lag_gaps]
+        speeds = [v for o in self.outcomes for v in o.crossing_speeds]
+        return gap_table(gaps) + [
+            gap_row("lag at crossing", crossing, speeds, SIMULATOR_STUDY["lag_s"])
+        ]
 
     def table(self) -> list[dict[str, Any]]:
         """One record per seed (for a DataFrame or a printed table)."""
@@ -186,9 +205,9 @@ def drive_seed(
         if own and hasattr(inner, "close"):
             inner.close()
     lane_ids = scn.samples().lane_ids
-    gaps = accepted_gaps(
-        scn.road, result.chosen, [lane_ids[int(k)] for k in result.lane], recorder.records
-    )
+    targets = [lane_ids[int(k)] for k in result.lane]
+    gaps = accepted_gaps(scn.road, result.chosen, targets, recorder.records)
+    crossings = crossing_gaps(scn.road, result.chosen, targets, recorder.records)
     log = result.log
     missed = sum(
         1
@@ -214,6 +233,8 @@ def drive_seed(
         lead_gaps=tuple(g.lead_gap for g in gaps),
         lag_gaps=tuple(g.lag_gap for g in gaps),
         lane_change_speeds=tuple(g.speed for g in gaps),
+        crossing_lag_gaps=tuple(g.lag_gap for g in crossings),
+        crossing_speeds=tuple(g.speed for g in crossings),
     )
     return outcome, result
 
@@ -226,13 +247,15 @@ def safety_campaign(
     config: TSPConfig | None = None,
     failures_file: Path | None = None,
     progress: Callable[[SeedOutcome], None] | None = None,
+    generator: str = "v2",
 ) -> CampaignResult:
-    """Drive every seed for ``duration`` [s]; write failing seeds to ``failures_file`` (JSON:
-    seed, scenario id, duration, n_vehicles) so that :func:`replay` runs them again."""
+    """Drive every seed of ``generator`` (``"v2"`` or ``"v1"``) for ``duration`` [s]; write
+    failing seeds to ``failures_file`` (JSON: seed, scenario id, generator, duration,
+    n_vehicles) so that :func:`replay` runs them again."""
     cfg = config or TSPConfig()
     outcomes = []
     for seed in seeds:
-        scn = random_highway(int(seed), n_vehicles=n_vehicles)
+        scn = random_scenario(generator, int(seed), n_vehicles=n_vehicles)
         out, _ = drive_seed(scn, config=cfg, duration=duration, seed=int(seed))
         outcomes.append(out)
         if progress is not None:
@@ -240,26 +263,38 @@ def safety_campaign(
     campaign = CampaignResult(tuple(outcomes))
     if failures_file is not None:
         records = [
-            {"seed": o.seed, "scenario": o.scenario, "duration": duration, "n_vehicles": n_vehicles}
+            {"seed": o.seed, "scenario": o.scenario, "generator": generator,
+             "duration": duration, "n_vehicles": n_vehicles}
             for o in campaign.failures
-        ]
+        ]  # fmt: skip
         Path(failures_file).write_text(json.dumps(records, indent=1))
     return campaign
 
 
 def replay(failures_file: Path, *, config: TSPConfig | None = None) -> CampaignResult:
-    """Run the seeds saved by :func:`safety_campaign` again (same scenarios, same outcome)."""
+    """Run the seeds saved by :func:`safety_campaign` again (same scenarios, same outcome; a
+    record without ``generator``, written before v2, is a v1 seed)."""
     records = json.loads(Path(failures_file).read_text())
     outcomes = []
     cfg = config or TSPConfig()
     for rec in records:
-        scn = random_highway(int(rec["seed"]), n_vehicles=int(rec["n_vehicles"]))
+        gen = str(rec.get("generator", "v1"))
+        scn = random_scenario(gen, int(rec["seed"]), n_vehicles=int(rec["n_vehicles"]))
         out, _ = drive_seed(scn, config=cfg, duration=float(rec["duration"]), seed=int(rec["seed"]))
         outcomes.append(out)
     return CampaignResult(tuple(outcomes))
 
 
-_TUPLES = ("manoeuvres", "lead_gaps", "lag_gaps", "lane_change_speeds")
+_TUPLES = (
+    "manoeuvres",
+    "lead_gaps",
+    "lag_gaps",
+    "lane_change_speeds",
+    "crossing_lag_gaps",
+    "crossing_speeds",
+)
+#: Columns added after campaigns were first recorded: absent (or NaN) in older rows.
+_LATER = ("crossing_lag_gaps", "crossing_speeds")
 
 
 def outcome_row(outcome: SeedOutcome) -> dict[str, Any]:
@@ -276,6 +311,8 @@ def outcome_from_row(row: Mapping[Any, Any]) -> SeedOutcome:
     names = [f.name for f in fields(SeedOutcome)]
     values: dict[str, Any] = {}
     for name in names:
+        if name in _LATER and (name not in row or not isinstance(row[name], str)):
+            continue  # a row recorded before the column existed: the field's default
         value = row[name]
         if name in _TUPLES:
             parts = [p for p in str(value).split(",") if p]
@@ -357,6 +394,7 @@ def main(argv: list[str] | None = None) -> None:
     ap.add_argument("--seeds", type=int, default=200)
     ap.add_argument("--first", type=int, default=0)
     ap.add_argument("--duration", type=float, default=10.0)
+    ap.add_argument("--generator", default="v2", help="random highway version (v1 or v2)")
     ap.add_argument("--failures", type=Path, default=Path("tsp_failed_seeds.json"))
     ap.add_argument("--table", type=Path, default=None, help="campaign-layer output folder")
     ap.add_argument("--replay", type=Path, default=None, help="failing seeds file to replay")
@@ -371,13 +409,15 @@ def main(argv: list[str] | None = None) -> None:
             tuple(drive_seed(scenario(name.strip()))[0] for name in args.scenarios.split(","))
         )
         for o in campaign.outcomes:
-            print(f"{o.scenario}: lead gaps {o.lead_gaps} s, lag gaps {o.lag_gaps} s, "
-                  f"tractor-only missed cycles {o.tractor_only_conflicts}")  # fmt: skip
+            print(f"{o.scenario}: {'/'.join(o.manoeuvres)}; at the starts: lead gaps "
+                  f"{o.lead_gaps} s, lag gaps {o.lag_gaps} s; lag gaps at the crossings "
+                  f"{o.crossing_lag_gaps} s; least gap {o.min_gap:.3f} m; tractor-only missed "
+                  f"cycles {o.tractor_only_conflicts} of {o.cycles}")  # fmt: skip
     elif args.table is not None:
         campaign = read_campaign(args.table)
         records = [
             {"seed": o.seed, "scenario": o.scenario, "duration": args.duration,
-             "n_vehicles": 20}
+             "n_vehicles": 20, "generator": o.scenario.split("-")[2]}
             for o in campaign.failures
         ]  # fmt: skip
         if records:
@@ -389,6 +429,7 @@ def main(argv: list[str] | None = None) -> None:
             range(args.first, args.first + args.seeds),
             duration=args.duration,
             failures_file=args.failures,
+            generator=args.generator,
         )
     print(report(campaign))
 
