@@ -636,6 +636,7 @@ def run_rows(
     t0: float = 0.0,
     parallel: bool = True,
     integrator: Integrator = Integrator.RK4,
+    snapshot_step: int = -1,
 ) -> dict[str, np.ndarray]:
     """The kernel call under :func:`run_batch` for packed rows (no per-member objects).
 
@@ -645,6 +646,8 @@ def run_rows(
     (``xs``, ``us``, ``units``, ``axles``, ``poses``, ``status``, ``done``); sample ``k`` is at
     ``t0 + k dt``. ``parallel``: members on numba's threads (else one compiled loop).
     ``integrator``: the kernel's scheme (:class:`~roadtrain.sim.kernel.Integrator`).
+    ``snapshot_step`` ``k`` (``0..n_steps``; ``-1`` none): also return ``snapshot``, the driver
+    states as a run of ``k`` steps would leave them (taken inside this run, bit-identical).
     """
     check_positive("duration", duration)
     check_positive("dt", dt)
@@ -679,6 +682,7 @@ def run_rows(
         arrays=forms.arrays,
         n_inputs=forms.n_inputs,
         parallel=parallel,
+        snapshot_step=int(snapshot_step),
     )
     return result
 

@@ -215,7 +215,7 @@ def record(step, x, u, unit_real, unit_int, axle_real, axle_int, tyre_params, sc
 @numba.njit(cache=True)
 def run(x0, t0, dt, n_steps, nq, base_substeps, tau_per_speed, v_eps, ctrl_params,
         ctrl_state, unit_real, unit_int, axle_real, axle_int, tyre_params, scalars,
-        n_inputs, recording, xs, us, units, axles, poses, fast, fast_q):
+        n_inputs, recording, xs, us, units, axles, poses, fast, fast_q, snap_step, snap_state):
     nx = x0.shape[0]
     x = x0.copy()
     u = np.zeros(n_inputs)
@@ -230,6 +230,10 @@ def run(x0, t0, dt, n_steps, nq, base_substeps, tau_per_speed, v_eps, ctrl_param
     for step in range(n_steps):
         t = t0 + step * dt
         update(t, x, ctrl_params, ctrl_state)
+        if step == snap_step:
+            # the controller's memory at this output step (what a run that ends here leaves)
+            for j in range(snap_state.shape[0]):
+                snap_state[j] = ctrl_state[j]
         output(t, x, ctrl_params, ctrl_state, u)
         for j in range(n_inputs):  # element-wise: a row view would cost reference counting
             us[step, j] = u[j]
@@ -261,6 +265,9 @@ def run(x0, t0, dt, n_steps, nq, base_substeps, tau_per_speed, v_eps, ctrl_param
             return {status_diverged}, step + 1
     t_end = t0 + n_steps * dt
     update(t_end, x, ctrl_params, ctrl_state)
+    if snap_step == n_steps:
+        for j in range(snap_state.shape[0]):
+            snap_state[j] = ctrl_state[j]
     output(t_end, x, ctrl_params, ctrl_state, u)
     us[n_steps] = u
     if recording:
@@ -272,12 +279,13 @@ def run(x0, t0, dt, n_steps, nq, base_substeps, tau_per_speed, v_eps, ctrl_param
 @numba.njit(cache=True, parallel=True)
 def run_batch(x0s, t0, dt, n_steps, nq, base_substeps, tau_per_speed, v_eps, ctrl_params,
               ctrl_states, unit_real, unit_int, axle_real, axle_int, tyre_params, scalars,
-              n_inputs, recording, xs, us, units, axles, poses, status, done, fast, fast_q):
+              n_inputs, recording, xs, us, units, axles, poses, status, done, fast, fast_q,
+              snap_step, snap_states):
     for b in numba.prange(x0s.shape[0]):
         s, d = run(x0s[b], t0, dt, n_steps, nq, base_substeps, tau_per_speed, v_eps,
                    ctrl_params[b], ctrl_states[b], unit_real, unit_int, axle_real, axle_int,
                    tyre_params, scalars, n_inputs, recording, xs[b], us[b], units[b],
-                   axles[b], poses[b], fast, fast_q)
+                   axles[b], poses[b], fast, fast_q, snap_step, snap_states[b])
         status[b] = s
         done[b] = d
 
@@ -286,12 +294,12 @@ def run_batch(x0s, t0, dt, n_steps, nq, base_substeps, tau_per_speed, v_eps, ctr
 def run_batch_serial(x0s, t0, dt, n_steps, nq, base_substeps, tau_per_speed, v_eps,
                      ctrl_params, ctrl_states, unit_real, unit_int, axle_real, axle_int,
                      tyre_params, scalars, n_inputs, recording, xs, us, units, axles, poses,
-                     status, done, fast, fast_q):
+                     status, done, fast, fast_q, snap_step, snap_states):
     for b in range(x0s.shape[0]):
         s, d = run(x0s[b], t0, dt, n_steps, nq, base_substeps, tau_per_speed, v_eps,
                    ctrl_params[b], ctrl_states[b], unit_real, unit_int, axle_real, axle_int,
                    tyre_params, scalars, n_inputs, recording, xs[b], us[b], units[b],
-                   axles[b], poses[b], fast, fast_q)
+                   axles[b], poses[b], fast, fast_q, snap_step, snap_states[b])
         status[b] = s
         done[b] = d
 """
@@ -321,6 +329,21 @@ def _reference(func: Any, role: str) -> tuple[str, str, str]:
     except (OSError, TypeError):
         text = f"{module}.{name}"
     return module, name, hashlib.sha1(text.encode()).hexdigest()[:16]
+
+
+def _snapshot(
+    out: dict[str, Any], states: np.ndarray, step: int, n_steps: int
+) -> tuple[int, np.ndarray]:
+    """The kernel's snapshot arguments: the step (``-1``: none) and the array it fills, a copy
+    of the controller ``states`` (stored as ``out["snapshot"]`` when a step is asked)."""
+    if step == -1:
+        return -1, np.zeros((1,) * states.ndim)
+    if not 0 <= step <= n_steps:
+        raise RoadtrainValidationError(
+            "snapshot_step", step, f"must be -1 (none) or within 0..{n_steps} (the run's steps)"
+        )
+    out["snapshot"] = np.array(states, dtype=float, copy=True, order="C")
+    return int(step), out["snapshot"]
 
 
 _NO_FAST = np.zeros(2, dtype=np.int64)
@@ -389,8 +412,14 @@ class Kernel:
         record: bool = True,
         base_substeps: int = 1,
         t0: float = 0.0,
+        snapshot_step: int = -1,
     ) -> dict[str, Any]:
-        """One run; returns states, inputs, recorded outputs, status and steps done."""
+        """One run; returns states, inputs, recorded outputs, status and steps done.
+
+        ``snapshot_step`` (``0 <= k <= n_steps``): ``out["snapshot"]`` is the controller state
+        after its update at output step ``k``, bit-identical to the state a run of ``k`` steps
+        leaves in ``ctrl_state`` (the initial state if the run diverges before step ``k``).
+        """
         n_units, n_axles = arrays[0].shape[0], arrays[2].shape[0]
         rows = n_steps + 1 if record else 1
         # the kernel writes every recorded row (NaN after a divergence); unrecorded: one row of 0
@@ -424,6 +453,7 @@ class Kernel:
             out["poses"],
             fast,
             fast_q,
+            *_snapshot(out, ctrl_state, snapshot_step, n_steps),
         )
         out["status"], out["done"] = int(status), int(done)
         return out
@@ -445,10 +475,12 @@ class Kernel:
         base_substeps: int = 1,
         t0: float = 0.0,
         parallel: bool = True,
+        snapshot_step: int = -1,
     ) -> dict[str, Any]:
         """``len(x0s)`` runs in parallel (``parallel=False``: one after the other in one
         compiled loop, no thread launch, for small batches on a busy machine); every array
-        gains a leading batch axis."""
+        gains a leading batch axis (``snapshot_step``: ``out["snapshot"]`` per member, as in
+        :meth:`integrate`)."""
         n_batch, nx = x0s.shape
         n_units, n_axles = arrays[0].shape[0], arrays[2].shape[0]
         rows = n_steps + 1 if record else 1
@@ -488,6 +520,7 @@ class Kernel:
             out["done"],
             fast,
             fast_q,
+            *_snapshot(out, ctrl_states, snapshot_step, n_steps),
         )
         return out
 

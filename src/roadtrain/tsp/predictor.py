@@ -2,8 +2,8 @@
 
 From the measured vehicle state and the driver's state, every candidate manoeuvre is predicted
 over the horizon by the driver model closed around the nonlinear one-track model (one batch
-kernel call, in two stretches: the first control cycle, whose end state the loop carries on, and
-the rest), every unit's body and every axle is checked against the road, the lanes and every
+kernel call, which also keeps the driver state after the first control cycle for the loop to
+carry on), every unit's body and every axle is checked against the road, the lanes and every
 predicted road user, and the arbiter chooses. The predictor adds no physics of its own: a
 candidate's states are those of an open-loop simulation of the same driver from the same state
 (acceptance test 3).
@@ -250,19 +250,14 @@ class TrafficSituationPredictor:
             r += p[2].shape[0]
         states = np.concatenate([p[3] for p in prepared])
         x0s = np.concatenate([p[4] for p in prepared])
-        # the driver state after the first control cycle, which the loop carries on: a short
-        # unrecorded run of the same rows (the kernel is deterministic, so it is the state the
-        # full run passes through at that time)
-        next_all = states.copy()
-        run_rows(
-            self.system, rows, x0s, next_all, duration=cfg.cycle, dt=cfg.dt, record=False,
-            parallel=cfg.parallel, integrator=cfg.integrator,
-        )  # fmt: skip
-        # the whole horizon in one uninterrupted run, as an open-loop simulation would do it
+        # the whole horizon in one uninterrupted run, as an open-loop simulation would do it;
+        # the driver state after the first control cycle, which the loop carries on, is taken
+        # inside it (bit-identical to a separate run of one cycle)
         raw = run_rows(
             self.system, rows, x0s, states, duration=cfg.horizon, dt=cfg.dt,
-            parallel=cfg.parallel, integrator=cfg.integrator,
+            parallel=cfg.parallel, integrator=cfg.integrator, snapshot_step=cfg.cycle_steps,
         )  # fmt: skip
+        next_all = raw["snapshot"]
         ok_all = raw["status"] == 0
         t_cand = (_time.perf_counter() - tic) / len(situations)
         out = []

@@ -46,3 +46,38 @@ def test_skipping_straight_samples_gives_the_same_run_bit_for_bit(a_double):
     np.testing.assert_array_equal(out["xs"][0], out["xs"][1])
     np.testing.assert_array_equal(out["us"][0], out["us"][1])
     np.testing.assert_array_equal(states[0], states[1])
+
+
+
+def test_kernel_snapshot_equals_the_state_a_shorter_run_leaves():
+    """``snapshot_step = k``: the controller state after output step ``k``'s update, bit for bit
+    what a run of ``k`` steps leaves (RK4 and Heun, recorded or not); out of range: an error."""
+    import pytest
+
+    from roadtrain.driver import straight_road
+    from roadtrain.errors import RoadtrainValidationError
+    from roadtrain.models import OneTrackModel
+    from roadtrain.parameter_sets import load_combination
+    from roadtrain.sim.kernel import Integrator
+
+    model = OneTrackModel(load_combination("a_double_6x4"))
+    samples = RoadSamples.from_road(straight_road(3, length=800.0))
+    driver = TwoPointDriver(
+        model, samples, lane_id=-2,
+        schedule=ModeSchedule.of((0.0, DriverMode.MAINTAIN_LANE), (0.5, DriverMode.LANE_CHANGE_LEFT)),
+    )  # fmt: skip
+    rows = np.stack([driver.params()] * 2)
+    x0s = np.stack([driver.vehicle_state(20.0, station=100.0)] * 2)
+    init = np.stack([driver.initial_state()] * 2)
+    for integrator in Integrator:
+        for k in (1, 2, 17, 40):
+            short = init.copy()
+            run_rows(model, rows, x0s, short, duration=k * 0.05, dt=0.05, record=False,
+                     parallel=False, integrator=integrator)  # fmt: skip
+            for record in (True, False):
+                got = run_rows(model, rows, x0s, init.copy(), duration=2.0, dt=0.05,
+                               record=record, parallel=False, integrator=integrator,
+                               snapshot_step=k)  # fmt: skip
+                np.testing.assert_array_equal(got["snapshot"], short)
+    with pytest.raises(RoadtrainValidationError, match="snapshot_step"):
+        run_rows(model, rows, x0s, init.copy(), duration=1.0, dt=0.05, snapshot_step=21)

@@ -37,3 +37,38 @@ def test_threaded_and_serial_candidates_agree_bit_for_bit(a_double, highway_3):
     np.testing.assert_array_equal(a.states, b.states)
     np.testing.assert_array_equal(a.next_states, b.next_states)
     np.testing.assert_array_equal(a.margins.values, b.margins.values)
+
+
+
+def test_next_states_taken_inside_the_horizon_run_equal_a_separate_cycle_run(
+    a_double, highway_3
+):
+    """The driver state the loop carries on, snapshotted inside the horizon run, is bit for bit
+    the state a separate run of one control cycle leaves (the run it replaces), also from a
+    mid-manoeuvre state at t0 > 0."""
+    from roadtrain.driver import kernel as K
+    from roadtrain.driver.controller import run_rows
+    from roadtrain.tsp import Manoeuvre, Situation
+    from roadtrain.tsp.candidates import rebase_state
+
+    driver = TwoPointDriver(a_double, highway_3, lane_id=-2)
+    x0 = driver.vehicle_state(V80, station=100.0)
+    tsp = TrafficSituationPredictor(a_double, highway_3)
+    cfg = tsp.config
+    state = tsp.initial_driver_state(-2, x0)
+    first = tsp.predict(x0, state, no_users())
+    pick = [c.manoeuvre for c in first.candidates].index(Manoeuvre.LANE_CHANGE_LEFT)
+    x1, s1 = first.states[pick, cfg.cycle_steps], first.next_states[pick]
+    for x, st, now in ((x0, state, 0.0), (x1, s1, cfg.cycle)):
+        got = tsp.predict(x, st, no_users(), now=now)
+        _, _, rows, states, x0s, offset = tsp._prepare(Situation(x, st, no_users(), now))
+        ref = states.copy()
+        run_rows(
+            tsp.system, rows, x0s, ref, duration=cfg.cycle, dt=cfg.dt, record=False,
+            parallel=False, integrator=cfg.integrator,
+        )  # fmt: skip
+        for i in range(len(ref)):
+            ref[i] = rebase_state(ref[i], now)
+            ref[i, K.S_IDX] += offset
+        assert len(ref) == len(got.candidates) >= 5
+        np.testing.assert_array_equal(got.next_states, ref)
