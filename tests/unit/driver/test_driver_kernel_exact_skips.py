@@ -62,10 +62,10 @@ def test_kernel_snapshot_equals_the_state_a_shorter_run_leaves():
 
     model = OneTrackModel(load_combination("a_double_6x4"))
     samples = RoadSamples.from_road(straight_road(3, length=800.0))
-    driver = TwoPointDriver(
-        model, samples, lane_id=-2,
-        schedule=ModeSchedule.of((0.0, DriverMode.MAINTAIN_LANE), (0.5, DriverMode.LANE_CHANGE_LEFT)),
-    )  # fmt: skip
+    schedule = ModeSchedule.of(
+        (0.0, DriverMode.MAINTAIN_LANE), (0.5, DriverMode.LANE_CHANGE_LEFT)
+    )
+    driver = TwoPointDriver(model, samples, lane_id=-2, schedule=schedule)
     rows = np.stack([driver.params()] * 2)
     x0s = np.stack([driver.vehicle_state(20.0, station=100.0)] * 2)
     init = np.stack([driver.initial_state()] * 2)
