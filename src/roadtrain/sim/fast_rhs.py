@@ -467,6 +467,10 @@ def structure_digest(
 _LOADED: dict[str, Any] = {}
 #: Most bound combinations kept in the process (each holds its parameter vector).
 _MAX_BOUND = 512
+#: Most bound combinations found by the identity of their arrays (``_LOADED["recent"]``: the
+#: arrays, their dtypes and shapes, their bytes and the result; the references keep the
+#: identities unique)
+_MAX_RECENT = 16
 
 
 def compiled_rhs(
@@ -481,6 +485,34 @@ def compiled_rhs(
     """
     if not fast_path_enabled() or equations not in ELIGIBLE:
         return None
+    # the same array objects with the same contents as a recent call (every cycle of a
+    # predictor): the same binding, found without hashing (a changed entry, shape or dtype
+    # misses and re-binds below)
+    ident = (equations, n_states, n_inputs, *(id(a) for a in arrays))
+    meta = tuple((a.dtype.str, a.shape) for a in arrays)
+    content = b"".join([a.tobytes() for a in arrays])
+    cache = _LOADED.setdefault("recent", {})
+    recent = cache.get(ident)
+    if (
+        recent is not None
+        and all(a is b for a, b in zip(recent[0], arrays, strict=True))
+        and recent[1] == meta
+        and recent[2] == content
+    ):
+        return recent[3]  # type: ignore[no-any-return]
+    result = _bound(equations, arrays, n_states, n_inputs)
+    if result is None:
+        return None  # asked again next time (a compiler may appear)
+    if len(cache) >= _MAX_RECENT:
+        del cache[next(iter(cache))]
+    cache[ident] = (tuple(arrays), meta, content, result)
+    return result
+
+
+def _bound(
+    equations: Callable[..., Any], arrays: tuple[np.ndarray, ...], n_states: int, n_inputs: int
+) -> CompiledRhs | None:
+    """:func:`compiled_rhs` without the identity shortcut."""
     # the packed arrays' contents determine the parameters: one hash finds a bound combination
     bound_key = "bound:" + _digest(equations, arrays, n_states, n_inputs)
     if bound_key in _LOADED:

@@ -172,3 +172,41 @@ def test_other_equations_are_not_compiled() -> None:
         )
         is None
     )
+
+
+def test_the_same_arrays_rebind_without_hashing_and_a_changed_entry_rebinds(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    """The identity shortcut: the same array objects with the same contents give the same
+    binding without the content hash; an entry changed in place (same objects) re-binds to
+    the parameters of the new contents, and changing it back gives the first ones again."""
+    from roadtrain.models.layout import U_MASS
+
+    model = OneTrackModel(load_combination("a_double_6x4"))
+    arrays = tuple(a.copy() for a in model.packed.arrays())
+    first = fast_rhs.compiled_rhs(one_track_dynamics, arrays, model.n_states, model.n_inputs)
+    assert first is not None
+    real = fast_rhs._digest
+
+    def no_hashing(*args: object) -> str:
+        raise AssertionError("hashed again")
+
+    monkeypatch.setattr(fast_rhs, "_digest", no_hashing)
+    again = fast_rhs.compiled_rhs(one_track_dynamics, arrays, model.n_states, model.n_inputs)
+    assert again is first
+    monkeypatch.setattr(fast_rhs, "_digest", real)
+    mass = float(arrays[0][1, U_MASS])
+    arrays[0][1, U_MASS] = 1.5 * mass  # the semitrailer heavier, in place
+    heavier = fast_rhs.compiled_rhs(one_track_dynamics, arrays, model.n_states, model.n_inputs)
+    assert heavier is not None and heavier is not first
+    assert not np.array_equal(heavier.parameters, first.parameters)
+    # the same parameters as a fresh packing of the heavier contents
+    fresh = fast_rhs.compiled_rhs(
+        one_track_dynamics, tuple(a.copy() for a in arrays), model.n_states, model.n_inputs
+    )
+    assert fresh is not None
+    np.testing.assert_array_equal(heavier.parameters, fresh.parameters)
+    arrays[0][1, U_MASS] = mass
+    back = fast_rhs.compiled_rhs(one_track_dynamics, arrays, model.n_states, model.n_inputs)
+    assert back is not None
+    np.testing.assert_array_equal(back.parameters, first.parameters)
