@@ -147,10 +147,38 @@ def _interp(params, col, s):  # type: ignore[no-untyped-def]
 
 
 @njit
+def _locate(params, s):  # type: ignore[no-untyped-def]
+    """Sample ``i`` and weight ``w`` of station ``s`` for :func:`_interp_at` (``i = -1``: before
+    the first sample, ``i = n - 1``: at or after the last), located once for several columns."""
+    n = int(params[P_N])
+    u = (s - params[P_S0]) / params[P_DS]
+    if u <= 0.0:
+        return -1, 0.0
+    if u >= n - 1:
+        return n - 1, 0.0
+    i = int(math.floor(u))
+    return i, u - i
+
+
+@njit
+def _interp_at(params, col, i, w):  # type: ignore[no-untyped-def]
+    """:func:`_interp` of column ``col`` at the sample and weight from :func:`_locate` (the
+    same arithmetic, bit for bit)."""
+    if i < 0:
+        return _col(params, col, 0)
+    if i >= int(params[P_N]) - 1:
+        return _col(params, col, i)
+    return (1.0 - w) * _col(params, col, i) + w * _col(params, col, i + 1)
+
+
+@njit
 def _point(params, s, d):  # type: ignore[no-untyped-def]
     """Earth-fixed point at station ``s``, left offset ``d`` of the reference line."""
-    h = _interp(params, C_H, s)
-    return _interp(params, C_X, s) - d * math.sin(h), _interp(params, C_Y, s) + d * math.cos(h)
+    i, w = _locate(params, s)
+    h = _interp_at(params, C_H, i, w)
+    x = _interp_at(params, C_X, i, w)
+    y = _interp_at(params, C_Y, i, w)
+    return x - d * math.sin(h), y + d * math.cos(h)
 
 
 @njit
@@ -188,8 +216,9 @@ def _localise(params, px, py, guess):  # type: ignore[no-untyped-def]
         if dd < d_best:
             d_best = dd
             s_best = params[P_S0] + (j + w) * params[P_DS]
-    h = _interp(params, C_H, s_best)
-    x0, y0 = _interp(params, C_X, s_best), _interp(params, C_Y, s_best)
+    i_s, w_s = _locate(params, s_best)
+    h = _interp_at(params, C_H, i_s, w_s)
+    x0, y0 = _interp_at(params, C_X, i_s, w_s), _interp_at(params, C_Y, i_s, w_s)
     d = -(px - x0) * math.sin(h) + (py - y0) * math.cos(h)
     return s_best, d, i
 
@@ -371,8 +400,9 @@ def _push(state, t, thn, thf):  # type: ignore[no-untyped-def]
 def _nearest_lane(params, s, d):  # type: ignore[no-untyped-def]
     best = math.inf
     lane = 0
+    i, w = _locate(params, s)
     for k in range(int(params[P_NL])):
-        e = abs(d - _lane_centre(params, k, s))
+        e = abs(d - _interp_at(params, C_LANES + k, i, w))
         if e < best:
             best = e
             lane = k

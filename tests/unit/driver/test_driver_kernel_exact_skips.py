@@ -81,3 +81,25 @@ def test_kernel_snapshot_equals_the_state_a_shorter_run_leaves():
                 np.testing.assert_array_equal(got["snapshot"], short)
     with pytest.raises(RoadtrainValidationError, match="snapshot_step"):
         run_rows(model, rows, x0s, init.copy(), duration=1.0, dt=0.05, snapshot_step=21)
+
+
+def test_one_location_for_several_columns_interpolates_bit_for_bit(a_double):
+    """``_locate`` + ``_interp_at`` (one station located once for the x, y, heading and lane
+    columns) equal ``_interp`` column by column, bit for bit, inside, on the samples and
+    clamped beyond both ends."""
+    samples = RoadSamples.from_road(_curvy_road())
+    row = TwoPointDriver(a_double, samples, lane_id=-2).params()
+    n = int(row[K.P_N])
+    s0, ds = row[K.P_S0], row[K.P_DS]
+    rng = np.random.default_rng(3)
+    stations = np.concatenate([
+        rng.uniform(s0 - 50.0, s0 + (n + 50) * ds, 400),
+        s0 + ds * np.arange(0, n, 37, dtype=float),
+        [s0, s0 + (n - 1) * ds, s0 - 1e-12, s0 + (n - 1) * ds + 1e-9],
+    ])  # fmt: skip
+    columns = [K.C_X, K.C_Y, K.C_H, K.C_K, K.C_LANES, K.C_LANES + 1]
+    for s in stations:
+        i, w = K._locate(row, float(s))
+        for col in columns:
+            got, want = K._interp_at(row, col, i, w), K._interp(row, col, float(s))
+            assert np.float64(got).tobytes() == np.float64(want).tobytes()
