@@ -82,6 +82,40 @@ def ebrake_vs_maintain(model, samples, *, repeats: int) -> None:  # type: ignore
     )
 
 
+def candidate_kernel(predictor, x, state, users, *, repeats: int):  # type: ignore[no-untyped-def]
+    """The candidates' one kernel call alone, serial against numba's ``prange`` threads,
+    interleaved: wall time (median, min) and CPU time of the process (both threads), so that a
+    loaded machine shows whether the threads add work or only wait."""
+    import os
+
+    from roadtrain.driver.controller import run_rows
+    from roadtrain.tsp import Situation
+
+    cfg = predictor.config
+    _, _, rows, states, x0s, _ = predictor._prepare(Situation(x, state, users))
+    wall: dict[bool, list[float]] = {False: [], True: []}
+    cpu: dict[bool, list[float]] = {False: [], True: []}
+    def run(parallel: bool) -> None:
+        run_rows(
+            predictor.system, rows, x0s, states.copy(), duration=cfg.horizon, dt=cfg.dt,
+            parallel=parallel, integrator=cfg.integrator, snapshot_step=cfg.cycle_steps,
+        )  # fmt: skip
+
+    run(False), run(True)  # compile
+    for _ in range(repeats):
+        for parallel in (False, True):
+            c0, t0 = time.process_time(), time.perf_counter()
+            run(parallel)
+            wall[parallel].append(time.perf_counter() - t0)
+            cpu[parallel].append(time.process_time() - c0)
+    for parallel, name in ((False, "serial"), (True, "prange")):
+        w, c = np.array(wall[parallel]) * 1e3, np.array(cpu[parallel]) * 1e3
+        print(f"candidate kernel ({name}, {len(rows)} candidates): wall median {np.median(w):.2f} "
+              f"ms, min {np.min(w):.2f} ms; CPU median {np.median(c):.2f} ms")  # fmt: skip
+    ratio = np.median(wall[False]) / np.median(wall[True])
+    print(f"  serial / prange wall ratio {ratio:.2f} (load average {os.getloadavg()[0]:.1f})")
+
+
 def _cycle(predictor, x, state, snap, traffic, samples, repeats):  # type: ignore[no-untyped-def]
     """Times of whole cycles (traffic prediction + predict) and of each stage [s]."""
     cycle: list[float] = []
@@ -145,6 +179,9 @@ def main() -> None:
         help="interpreter of an environment with commonroad-reactive-planner (the bench extra)",
     )
     args = ap.parse_args()
+    import os
+
+    print(f"load average at start: {os.getloadavg()[0]:.2f}")
     model = OneTrackModel(load_combination("a_double_6x4"))
     road = straight_road(3, length=3000.0)
     samples = RoadSamples.from_road(road)
@@ -189,6 +226,7 @@ def main() -> None:
     for name in runs:
         _print_cycle(f"one cycle ({name})", np.array(got[name][0]), got[name][1])
     med_serial = float(np.median(got["serial"][0]))
+    candidate_kernel(predictor, x, state, users, repeats=max(10, args.repeats))
     sits = []
     for seed in range(args.batch):
         xs, st, us, _, _ = situation(100 + seed, model, samples, road, predictor)
