@@ -489,7 +489,7 @@ def compiled_rhs(
     # predictor): the same binding, found without hashing (a changed entry, shape or dtype
     # misses and re-binds below)
     ident = (equations, n_states, n_inputs, *(id(a) for a in arrays))
-    meta = tuple((a.dtype.str, a.shape) for a in arrays)
+    meta = tuple([(a.dtype, a.shape) for a in arrays])
     content = b"".join([a.tobytes() for a in arrays])
     cache = _LOADED.setdefault("recent", {})
     recent = cache.get(ident)
