@@ -112,6 +112,8 @@ def candidate_kernel(predictor, x, state, users, *, repeats: int):  # type: igno
         w, c = np.array(wall[parallel]) * 1e3, np.array(cpu[parallel]) * 1e3
         print(f"candidate kernel ({name}, {len(rows)} candidates): wall median {np.median(w):.2f} "
               f"ms, min {np.min(w):.2f} ms; CPU median {np.median(c):.2f} ms")  # fmt: skip
+    print("  (process CPU counts numba's worker threads, which spin a while after a prange "
+          "call: the serial call after one is charged for them)")  # fmt: skip
     ratio = np.median(wall[False]) / np.median(wall[True])
     print(f"  serial / prange wall ratio {ratio:.2f} (load average {os.getloadavg()[0]:.1f})")
 
