@@ -130,6 +130,12 @@ class SpatialModel:
         self.n_axles = adapter.n_axles
         path = ca.vertcat(*margins_r, *margins_l, friction, ay_last)
         self.path = ca.Function("path", [z, w, cd, cp], [path])
+        #: the node's inputs to :attr:`path` before the lane projection: the points' x then y
+        #: in the node's tangent frame [m], the friction usage per axle [-] and the last unit's
+        #: lateral acceleration [m/s^2] (:mod:`roadtrain.ocp.composed` projects the points)
+        self.node_values = ca.Function(
+            "node_values", [z, w, cd, cp], [ca.vertcat(pts[:, 0], pts[:, 1], friction, ay_last)]
+        )
         self.n_path = int(path.shape[0])
         s_dot0 = (vx * ca.cos(xi) - vy * ca.sin(xi)) / (1.0 - n * kappa0)
         outputs = ca.vertcat(

@@ -196,27 +196,41 @@ class StageFunctions:
         self.term_hessian = ca.Function("term_hess", [b, qt, lam_t], [_nonzeros(hess_t)])
         #: whether the first-order and Gauss-Newton functions run as compiled C
         self.compiled = False
+        self._spatial, self._substeps, self._n_weights = sp, substeps, n_weights
+        self._scale_z, self._scale_w = np.asarray(scale_z), np.asarray(scale_w)
         if compiled:
             self._compile()
 
-    #: The functions :meth:`_compile` replaces (the exact Hessians stay ``SX``: ~5 x 10^5
-    #: instructions, minutes to compile).
+    #: The functions :meth:`_compile` replaces (the exact Hessians stay ``SX``).
     COMPILED = ("eval", "gradient", "jacobian", "gauss_newton", "term_eval", "term_jacobian")
 
     def _compile(self) -> None:
-        """Replace :attr:`COMPILED` by generated, compiled C (:mod:`roadtrain.ocp.compiled`);
-        any that cannot be compiled stays ``SX``."""
+        """Replace :attr:`COMPILED` (and :attr:`rti`) by ``MX`` compositions of four small
+        compiled pieces (:mod:`roadtrain.ocp.composed`); without a compiler nothing changes."""
         from roadtrain.ocp.compiled import compile_functions
+        from roadtrain.ocp.composed import StagePieces, compose_stage
 
-        sx = [getattr(self, name) for name in self.COMPILED]
-        out = compile_functions(sx)
-        for name, function in zip(self.COMPILED, out, strict=True):
+        sx = StagePieces(self._spatial).functions
+        pieces = compile_functions(sx)
+        if all(a is b for a, b in zip(pieces, sx, strict=True)):
+            return
+        sparsities = {
+            "jac": self.jac_sparsity,
+            "gn": self.gn_sparsity,
+            "term_jac": self.term_jac_sparsity,
+        }
+        functions = compose_stage(
+            self._spatial,
+            self._substeps,
+            self._scale_z,
+            self._scale_w,
+            self._n_weights,
+            sparsities,
+            pieces,
+        )
+        for name, function in functions.items():
             setattr(self, name, function)
-        self.compiled = any(a is not b for a, b in zip(out, sx, strict=True))
-        if self.compiled:
-            # the real-time iteration takes its data from the compiled functions (one
-            # combined function would compile the same expressions twice)
-            self.rti = None
+        self.compiled = True
 
 
 def _nonzeros(m: Any) -> Any:
