@@ -67,9 +67,7 @@ class StagePieces:
             ca.Function("ocp_node", [z, w, cd, cp], [node, ca.densify(ca.jacobian(node, y))]),
             # gradient as [dr/dpx, dr/dpy, dl/dpx, dl/dpy]
             ca.Function("ocp_lane", [cp, px, py], [margins, ca.densify(ca.vec(jl.T))]),
-            ca.Function(
-                "ocp_roots", [z, w, cd, cp, v], [roots, ca.densify(ca.jacobian(roots, y))]
-            ),
+            ca.Function("ocp_roots", [z, w, cd, cp, v], [roots, ca.densify(ca.jacobian(roots, y))]),
         ]
 
 

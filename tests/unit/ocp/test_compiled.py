@@ -99,19 +99,19 @@ def test_forced_fallback_solves_through_the_sx_stages(monkeypatch) -> None:  # t
     np.testing.assert_allclose(a.states, b.states, rtol=1e-12, atol=1e-12)
 
 
-@pytest.mark.slow
-@needs_compiler
-def test_compiled_stage_equals_the_sx_stage(cache) -> None:  # type: ignore[no-untyped-def]
-    """The whole A-double stage (values and Jacobians, Gauss-Newton block, terminal stage)."""
-    model = OneTrackModel(load_combination("a_double_6x4"))
-    options = CorneringOptions(start=80.0, length=40.0, intervals=4, substeps=1)
-    pb = CorneringProblem(model, thesis_curve(), options)
-    sp = pb.spatial
-    from roadtrain.ocp.cornering import N_WEIGHTS
+STAGE_FUNCTIONS = (
+    "eval",
+    "gradient",
+    "jacobian",
+    "gauss_newton",
+    "rti",
+    "term_eval",
+    "term_jacobian",
+)
 
-    sx = StageFunctions(sp, 1, pb.scale_z, pb.scale_w, N_WEIGHTS)
-    fast = StageFunctions(sp, 1, pb.scale_z, pb.scale_w, N_WEIGHTS, compiled=True)
-    assert fast.compiled
+
+def _stage_point(pb: Any, options: CorneringOptions) -> tuple[Any, Any, Any, Any]:
+    """A perturbed stage input ``a``, terminal input ``b`` and their parameters."""
     rng = np.random.default_rng(7)
     x = pb.initial_guess() + 0.05 * rng.standard_normal(pb.nx)
     lay = pb.nlp.layout
@@ -122,15 +122,71 @@ def test_compiled_stage_equals_the_sx_stage(cache) -> None:  # type: ignore[no-u
     vref = 15.0 + rng.random(options.intervals + 1)
     p = np.concatenate([weights, pb.road_parameters, vref])
     q, qt = (np.asarray(v).ravel() for v in q_fun(p))
-    for name in ("eval", "gradient", "jacobian", "gauss_newton", "term_eval", "term_jacobian"):
-        f_sx, f_c = getattr(sx, name), getattr(fast, name)
+    return a, b, q, qt
+
+
+def _assert_same_stage(sx: Any, other: dict[str, Any], point: tuple[Any, Any, Any, Any]) -> None:
+    a, b, q, qt = point
+    for name in STAGE_FUNCTIONS:
+        f_sx, f_c = getattr(sx, name), other[name]
         assert f_c is not f_sx
         args = (b, qt) if name.startswith("term") else (a, q)
         out_sx = f_sx(*args) if f_sx.n_out() > 1 else [f_sx(*args)]
         out_c = f_c(*args) if f_c.n_out() > 1 else [f_c(*args)]
+        assert len(out_sx) == len(out_c)
         for u, v in zip(out_sx, out_c, strict=True):
             u, v = np.asarray(u), np.asarray(v)
+            assert u.shape == v.shape
             np.testing.assert_allclose(v, u, rtol=1e-11, atol=1e-11 * max(1.0, np.abs(u).max()))
+
+
+def test_composed_stage_equals_the_sx_stage_without_compiling() -> None:
+    """The chain-rule composition (RK4 sensitivities over two steps, lane projection per
+    point, cost gradient, Gauss-Newton block) of the uncompiled SX pieces against the SX
+    stage's symbolic derivatives: the composition itself, no compiler involved."""
+    from roadtrain.ocp.composed import StagePieces, compose_stage
+    from roadtrain.ocp.cornering import N_WEIGHTS
+
+    model = OneTrackModel(load_combination("tractor_semitrailer_6x2"))
+    options = CorneringOptions(start=80.0, length=30.0, intervals=2, substeps=2)
+    pb = CorneringProblem(model, thesis_curve(), options, compiled=False)
+    sx = pb.stages
+    sparsities = {
+        "jac": sx.jac_sparsity,
+        "gn": sx.gn_sparsity,
+        "term_jac": sx.term_jac_sparsity,
+    }
+    pieces = StagePieces(pb.spatial).functions
+    composed = compose_stage(pb.spatial, 2, pb.scale_z, pb.scale_w, N_WEIGHTS, sparsities, pieces)
+    _assert_same_stage(sx, composed, _stage_point(pb, options))
+
+
+@pytest.mark.slow
+@needs_compiler
+def test_compiled_stage_equals_the_sx_stage(cache) -> None:  # type: ignore[no-untyped-def]
+    """The whole A-double stage from the compiled pieces (values and Jacobians, Gauss-Newton
+    block, the combined real-time-iteration function, terminal stage)."""
+    model = OneTrackModel(load_combination("a_double_6x4"))
+    options = CorneringOptions(start=80.0, length=40.0, intervals=4, substeps=1)
+    pb = CorneringProblem(model, thesis_curve(), options, compiled=False)
+    sp = pb.spatial
+    from roadtrain.ocp.composed import PIECES
+    from roadtrain.ocp.cornering import N_WEIGHTS
+
+    sx = StageFunctions(sp, 1, pb.scale_z, pb.scale_w, N_WEIGHTS)
+    fast = StageFunctions(sp, 1, pb.scale_z, pb.scale_w, N_WEIGHTS, compiled=True)
+    assert fast.compiled
+    report = compiled.last_report()
+    assert report is not None and report.compiled == len(PIECES) and report.fallback == 0
+    assert len(list(cache.rglob("ocp_*.so"))) == len(PIECES)
+    _assert_same_stage(
+        sx, {n: getattr(fast, n) for n in STAGE_FUNCTIONS}, _stage_point(pb, options)
+    )
+    # a second stage of the same combination (another grid) loads the same pieces
+    again = StageFunctions(sp, 2, pb.scale_z, pb.scale_w, N_WEIGHTS, compiled=True)
+    report = compiled.last_report()
+    assert again.compiled and report is not None and report.loaded == len(PIECES)
+    a, _, q, _ = _stage_point(pb, options)
     # the Jacobian the compiled stage returns is the derivative of its own values (central
     # differences of the compiled eval, independent of any symbolic derivative)
     jac = np.asarray(fast.jacobian(a, q)[1]).ravel()
