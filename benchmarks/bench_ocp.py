@@ -75,6 +75,75 @@ def compile_times(substeps: int) -> None:
     )
 
 
+def stage_evaluations(intervals: int, substeps: int, rounds: int, whole: bool) -> None:
+    """CPU time of the mapped stage functions over ``intervals`` stages: the SX interpreter,
+    the MX composition of the compiled pieces and (``whole``) the whole stage compiled as one
+    unit each (the previous design; minutes to compile cold), interleaved."""
+    import casadi as ca
+
+    model = OneTrackModel(load_combination(MODEL))
+    options = CorneringOptions(length=40.0, intervals=intervals, substeps=substeps)
+    pb = CorneringProblem(model, thesis_curve(), options, compiled=False)
+    sx = pb.stages
+    composed = StageFunctions(pb.spatial, substeps, pb.scale_z, pb.scale_w, N_WEIGHTS, True)
+    variants: list[tuple[str, dict[str, object]]] = [
+        ("SX", {n: getattr(sx, n) for n in StageFunctions.COMPILED}),
+        ("composed pieces", {n: getattr(composed, n) for n in StageFunctions.COMPILED}),
+    ]
+    variants[0][1]["rti"] = sx.rti
+    variants[1][1]["rti"] = composed.rti
+    if whole:
+        started = time.perf_counter()
+        one = compiled_stage.compile_functions([getattr(sx, n) for n in StageFunctions.COMPILED])
+        print(f"whole stage compiled / loaded in {time.perf_counter() - started:.1f} s", flush=True)
+        variants.append(
+            ("whole stage compiled", dict(zip(StageFunctions.COMPILED, one, strict=True)))
+        )
+    rng = np.random.default_rng(1)
+    x = pb.initial_guess() + 0.01 * rng.standard_normal(pb.nx)
+    p = np.concatenate([np.ones(N_WEIGHTS), pb.road_parameters, np.full(intervals + 1, 16.0)])
+    a_fun = ca.Function("a", [pb.nlp.x, pb.nlp.p], [pb.nlp.a, pb.nlp.stage_q])
+    a, q = (np.asarray(v) for v in a_fun(x, p))
+    names = ["eval", "jacobian", "gauss_newton", "rti"]
+    maps = {
+        (label, name): funcs[name].map(intervals)  # type: ignore[attr-defined]
+        for label, funcs in variants
+        for name in names
+        if name in funcs
+    }
+    if whole:  # the real-time iteration's data from the separate compiled functions
+        parts = [maps[("whole stage compiled", n)] for n in ("jacobian", "gauss_newton")]
+        grad = variants[2][1]["gradient"].map(intervals)  # type: ignore[attr-defined]
+        parts.append(grad)
+    times: dict[tuple[str, str], list[float]] = {key: [] for key in maps}
+    if whole:
+        times[("whole stage compiled", "rti")] = []
+    calls = 20
+    for _ in range(rounds):
+        for key, function in maps.items():
+            started = time.process_time()
+            for _ in range(calls):
+                function(a, q)
+            times[key].append((time.process_time() - started) / calls)
+        if whole:
+            started = time.process_time()
+            for _ in range(calls):
+                for function in parts:
+                    function(a, q)
+            times[("whole stage compiled", "rti")].append((time.process_time() - started) / calls)
+    for name in names:
+        row = ", ".join(
+            f"{label} {1e3 * np.median(times[(label, name)]):.2f} ms"
+            for label, _ in variants
+            if (label, name) in times
+        )
+        print(
+            f"stage {name} mapped over {intervals} stages ({substeps} RK4 step(s)), median CPU"
+            f" of {rounds} rounds: {row}",
+            flush=True,
+        )
+
+
 def cornering(intervals: int, substeps: int, repeats: int, exact_compiled: bool) -> None:
     model = OneTrackModel(load_combination(MODEL))
     options = CorneringOptions(
@@ -168,6 +237,8 @@ def main() -> None:
     parser.add_argument("--skip-compile", action="store_true")
     parser.add_argument("--skip-cornering", action="store_true")
     parser.add_argument("--skip-mpc", action="store_true")
+    parser.add_argument("--skip-stages", action="store_true")
+    parser.add_argument("--whole-stage", action="store_true")
     parser.add_argument("--mpc-intervals", type=int, default=12)
     parser.add_argument("--mpc-substeps", type=int, default=1)
     parser.add_argument("--steps", type=int, default=12)
@@ -176,6 +247,8 @@ def main() -> None:
     if not args.skip_compile:
         for substeps in sorted({args.mpc_substeps, 2}):
             compile_times(substeps)
+    if not args.skip_stages:
+        stage_evaluations(args.mpc_intervals, args.mpc_substeps, 7, args.whole_stage)
     if not args.skip_cornering:
         for grid in args.grids:
             intervals, substeps = (int(v) for v in grid.split("/"))

@@ -141,7 +141,8 @@ def _cornering(settings: DemoSettings) -> tuple[Any, str]:
     options = CorneringOptions(
         entry_speed=speed, min_mean_speed=speed, intervals=20 if settings.quick else 40
     )
-    solution = CorneringProblem(model, thesis_curve(radius=radius), options).solve(
+    # (one solve: the SX stages, no compilation inside the main job's time budget)
+    solution = CorneringProblem(model, thesis_curve(radius=radius), options, compiled=False).solve(
         Objective("min-jerk")
     )
     acc = solution.outputs["front_axle_acc"]

@@ -40,7 +40,7 @@ def cornering(
     intervals: int = typer.Option(40, help="Shooting intervals over the 300 m road."),
     out: Path = typer.Option(Path("out"), help="Output folder."),
     compiled: bool = typer.Option(
-        False, help="Stage functions as compiled C (first run compiles them, then cached)."
+        True, help="Stage functions from compiled pieces (first run compiles them, then cached)."
     ),
     hessian: HessianChoice = typer.Option(
         HessianChoice.exact, help="Exact Hessian or the Gauss-Newton one of the stage costs."

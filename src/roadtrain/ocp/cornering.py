@@ -289,8 +289,10 @@ class CorneringProblem:
     structured
         Stage-wise derivatives (:mod:`roadtrain.ocp.structured`).
     compiled
-        Run the stage functions as generated, compiled C (:mod:`roadtrain.ocp.compiled`;
-        structured problems; the ``SX`` interpreter where no C compiler is found).
+        Compose the stage functions from compiled pieces (:mod:`roadtrain.ocp.composed`,
+        structured problems; the first build of a combination compiles for ~15-20 s, then the
+        pieces are cached); the ``SX`` interpreter where no C compiler is found, with
+        ``ROADTRAIN_OCP_COMPILE=0`` or ``compiled=False``.
     """
 
     def __init__(
@@ -303,7 +305,7 @@ class CorneringProblem:
         expand: bool = False,
         hessian: Hessian | None = None,
         structured: bool = True,
-        compiled: bool = False,
+        compiled: bool = True,
     ) -> None:
         import casadi as ca
 

@@ -95,11 +95,11 @@ class MpcSettings:
     hessian: Hessian = Hessian.EXACT
     qp_solver: QpSolver = QpSolver.QPOASES
     plant: Plant = Plant.ONE_TRACK
-    #: stage functions as generated, compiled C (:mod:`roadtrain.ocp.compiled`; the ``SX``
-    #: interpreter where no C compiler is found). Off by default: the first build of a
-    #: combination's stage compiles for minutes (then it is cached on disk); the real-time
-    #: figures of ``benchmarks/bench_ocp.py`` are with it on.
-    compiled: bool = False
+    #: stage functions composed from compiled pieces (:mod:`roadtrain.ocp.composed`; the
+    #: ``SX`` interpreter where no C compiler is found or with ``ROADTRAIN_OCP_COMPILE=0``).
+    #: The first build of a combination compiles its pieces (~15-20 s on a busy 2-core
+    #: machine), then they are cached on disk.
+    compiled: bool = True
     #: carry IPOPT's multipliers (shifted) to the next step with the primal plan
     warm_multipliers: bool = True
 

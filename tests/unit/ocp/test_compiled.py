@@ -93,7 +93,7 @@ def test_forced_fallback_solves_through_the_sx_stages(monkeypatch) -> None:  # t
     weights = ObjectiveWeights(jerk=1.0, offset=1.0)
     fallback = CorneringProblem(model, road, options, compiled=True)
     assert fallback.stages.compiled is False
-    reference = CorneringProblem(model, road, options)
+    reference = CorneringProblem(model, road, options, compiled=False)
     a, b = fallback.solve(weights), reference.solve(weights)
     assert a.stats.success and a.stats.iterations == b.stats.iterations
     np.testing.assert_allclose(a.states, b.states, rtol=1e-12, atol=1e-12)

@@ -28,7 +28,7 @@ def problems() -> tuple[CorneringProblem, CorneringProblem]:
     options = CorneringOptions(start=80.0, length=40.0, intervals=4)
     road = thesis_curve()
     return (
-        CorneringProblem(model, road, options),
+        CorneringProblem(model, road, options, compiled=False),
         CorneringProblem(model, road, options, structured=False),
     )
 
