@@ -16,8 +16,8 @@ Solvers (:class:`MpcSolver`): full IPOPT each step (stage-wise Hessian, exact or
 :mod:`roadtrain.ocp.structured`), warm-started from the shifted plan and its shifted
 multipliers; or the real-time iteration (:mod:`roadtrain.ocp.rti`): one Gauss-Newton QP per
 step on the linearisation about the shifted plan (condensed, qpOASES, by default; the first plan
-of a run comes from IPOPT). The stage functions run as compiled C by default
-(:mod:`roadtrain.ocp.compiled`; the ``SX`` interpreter where no C compiler is found).
+of a run comes from IPOPT). The stage functions are composed from compiled pieces by
+default (:mod:`roadtrain.ocp.composed`; the ``SX`` interpreter where no C compiler is found).
 
 Plants (:class:`Plant`): the one-track model the plan uses, or the two-track model with roll and
 load transfer of the same combination (thesis 4.3.1), driven by the same steer angle and
