@@ -1,15 +1,16 @@
 """Generated, compiled C for CasADi functions of the optimal-control problems.
 
-Used for the four small pieces of :mod:`roadtrain.ocp.composed` (a cold build of ~15-20 s),
-from which the stage functions are composed; the text below describes the earlier unit, a
-whole stage's six functions (still possible: the functions are any ``SX`` functions), whose
-cold build took minutes. The NLP's cost is in the evaluations of one stage (:mod:`roadtrain.ocp.structured`): the
-A-double's equations through RK4, the path constraints and their derivatives, ~10^5 ``SX``
-instructions for a stage Jacobian, which CasADi's virtual machine runs at ~1 ms. Here each stage
-function (not the whole NLP: its C took 88-288 s to compile) is written as C by CasADi's code
-generator, compiled with the system C compiler into a shared object and loaded back with
-``casadi.external``; the NLP maps it over the stages as it maps the ``SX`` function, so the
-iterates are the same to round-off (test: values and Jacobians equal the ``SX`` stage).
+Used for the four small pieces of :mod:`roadtrain.ocp.composed` (a cold build of ~15-20 s), from
+which the stage functions are composed; the text below describes the earlier unit, a whole
+stage's six functions (still possible: the functions are any ``SX`` functions), whose cold build
+took minutes. The NLP's cost is in the evaluations of one stage
+(:mod:`roadtrain.ocp.structured`): the A-double's equations through RK4, the path constraints
+and their derivatives, ~10^5 ``SX`` instructions for a stage Jacobian, which CasADi's virtual
+machine runs at ~1 ms. Here each stage function (not the whole NLP: its C took 88-288 s to
+compile) is written as C by CasADi's code generator, compiled with the system C compiler into a
+shared object and loaded back with ``casadi.external``; the NLP maps it over the stages as it
+maps the ``SX`` function, so the iterates are the same to round-off (test: values and Jacobians
+equal the ``SX`` stage).
 
 Cache: the shared objects live in :func:`roadtrain.jit.cache_directory` as
 ``ocp_<function>_<digest>.so``, the digest a SHA-256 of the generated source, the compiler and
