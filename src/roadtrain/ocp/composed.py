@@ -14,14 +14,15 @@ each with its dense Jacobian with respect to ``y``:
   is compiled once instead of once per point;
 * ``ocp_roots``: the root terms of the cost integrands (:attr:`SpatialModel.integrand_roots`).
 
-The stage is then composed in ``MX`` by the chain rule, with no symbolic differentiation of the
-composition: RK4 with its forward sensitivity ``S = dz/da`` (each step
-``k_i = f(z_i)``, ``dk_i/da = J_f(z_i) [S_i; dw/da]``, the same weights on ``S`` as on ``z``),
-the path constraints ``dm/da = (dm/dp) (dp/dy) (dy/da)``, the trapezoidal cost and its gradient
-(``d|r|^2 = 2 r^T J_r``) and the Gauss-Newton block ``2 J_res^T J_res`` with the product rule on
-``sqrt(dt / 2)``. The values and derivatives are those of the ``SX`` stage to round-off (test),
-the outputs in its sparsity (the nonzeros picked from the dense blocks). One combined function
-(``stage_rti``) gives a real-time iteration all its data from one pass.
+Each is also compiled without its Jacobian (``_value``: the stage value, evaluated in IPOPT's
+line searches, needs none). The stage is then composed in ``MX`` by the chain rule, with no
+symbolic differentiation of the composition: RK4 with its forward sensitivity ``S = dz/da``
+(each step ``k_i = f(z_i)``, ``dk_i/da = J_f(z_i) [S_i; dw/da]``, the same weights on ``S`` as
+on ``z``), the path constraints ``dm/da = (dm/dp) (dp/dy) (dy/da)``, the trapezoidal cost and
+its gradient (``d|r|^2 = 2 r^T J_r``) and the Gauss-Newton block ``2 J_res^T J_res`` with the
+product rule on ``sqrt(dt / 2)``. The values and derivatives are those of the ``SX`` stage to
+round-off (test), the outputs in its sparsity (the nonzeros picked from the dense blocks). One
+combined function (``stage_rti``) gives a real-time iteration all its data from one pass.
 """
 
 from __future__ import annotations
@@ -36,7 +37,15 @@ from roadtrain.ocp.spatial import SpatialModel
 __all__ = ["PIECES", "StagePieces", "compose_stage"]
 
 #: Names of the compiled pieces.
-PIECES = ("ocp_rhs", "ocp_node", "ocp_lane", "ocp_roots")
+PIECES = (
+    "ocp_rhs",
+    "ocp_node",
+    "ocp_lane",
+    "ocp_roots",
+    "ocp_rhs_value",
+    "ocp_node_value",
+    "ocp_roots_value",
+)
 
 #: Sizes of the root terms of the integrands (as :data:`roadtrain.ocp.structured._ROOT_SIZES`).
 ROOT_SIZES = (2, 2, 1, 1, 1, 1)
@@ -68,6 +77,10 @@ class StagePieces:
             # gradient as [dr/dpx, dr/dpy, dl/dpx, dl/dpy]
             ca.Function("ocp_lane", [cp, px, py], [margins, ca.densify(ca.vec(jl.T))]),
             ca.Function("ocp_roots", [z, w, cd, cp, v], [roots, ca.densify(ca.jacobian(roots, y))]),
+            # values only (the stage value and the line searches need no Jacobians)
+            ca.Function("ocp_rhs_value", [z, w, u, cd], [f]),
+            ca.Function("ocp_node_value", [z, w, cd, cp], [node]),
+            ca.Function("ocp_roots_value", [z, w, cd, cp, v], [roots]),
         ]
 
 
@@ -89,7 +102,7 @@ def compose_stage(
     """
     import casadi as ca
 
-    rhs, node, lane, roots = pieces
+    rhs, node, lane, roots, rhs_v, node_v, roots_v = pieces
     nz, nw = sp.nz, sp.nw
     ny = nz + nw
     na = 2 * nz + nw
@@ -148,6 +161,13 @@ def compose_stage(
             ca.vertcat(j_right, j_left, jv[2 * n_points :, :]),
         )
 
+    def path_value(zn: Any, wn: Any, cd: Any, cp: Any) -> Any:
+        values = node_v(zn, wn, cd, cp)
+        m = lane.map(n_points)(
+            ca.repmat(cp, 1, n_points), values[:n_points].T, values[n_points : 2 * n_points].T
+        )[0]
+        return ca.vertcat(m[0, :].T, m[1, :].T, values[2 * n_points :])
+
     path0, jp0 = path(z0, w, cd0, cp0)
     g = ca.vertcat(defect, path0)
     j_g = ca.vertcat(j_defect, ca.mtimes(jp0, ca.DM(p0)))
@@ -185,10 +205,24 @@ def compose_stage(
     jres = ca.vertcat(jres0, jres1)
     gn = 2.0 * ca.mtimes(jres.T, jres)
 
+    # the value alone from the value pieces
+    zv, uv = z0, 0.0
+    for _ in range(substeps):
+        k1 = rhs_v(zv, w, uv, cd0)
+        k2 = rhs_v(zv + 0.5 * h * k1, w, uv + 0.5 / substeps, cd0)
+        k3 = rhs_v(zv + 0.5 * h * k2, w, uv + 0.5 / substeps, cd0)
+        k4 = rhs_v(zv + h * k3, w, uv + 1.0 / substeps, cd0)
+        zv = zv + h / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4)
+        uv = uv + 1.0 / substeps
+    g_value = ca.vertcat((zv - z1) * inv_sz, path_value(z0, w, cd0, cp0))
+    iv0 = ca.mtimes(gm_, roots_v(z0, w, cd0, cp0, v0) ** 2)
+    iv1 = ca.mtimes(gm_, roots_v(z1, w, cd1, cp1, v1) ** 2)
+    cost_value = weights[0] * dt + ca.dot(wi, 0.5 * (iv0 + iv1)) * dt
+
     jac_nz = _pick(j_g, sparsities["jac"])
     gn_nz = _pick(gn, sparsities["gn"])
     out = {
-        "eval": ca.Function("stage", [a, q], [cost, g]),
+        "eval": ca.Function("stage", [a, q], [cost_value, g_value]),
         "gradient": ca.Function("stage_grad", [a, q], [cost, grad]),
         "jacobian": ca.Function("stage_jac", [a, q], [g, jac_nz]),
         "gauss_newton": ca.Function("stage_gn", [a, q], [gn_nz]),
@@ -200,7 +234,8 @@ def compose_stage(
     scale_b = np.concatenate([sz, sw])
     path_t, jpt = path(b[:nz] * ca.DM(sz), b[nz:] * ca.DM(sw), qt[:ncd], qt[ncd:])
     jt = ca.mtimes(jpt, ca.diag(ca.DM(scale_b)))
-    out["term_eval"] = ca.Function("term", [b, qt], [path_t])
+    value_t = path_value(b[:nz] * ca.DM(sz), b[nz:] * ca.DM(sw), qt[:ncd], qt[ncd:])
+    out["term_eval"] = ca.Function("term", [b, qt], [value_t])
     out["term_jacobian"] = ca.Function(
         "term_jac", [b, qt], [path_t, _pick(jt, sparsities["term_jac"])]
     )
