@@ -16,8 +16,8 @@ Solvers (:class:`MpcSolver`): full IPOPT each step (stage-wise Hessian, exact or
 :mod:`roadtrain.ocp.structured`), warm-started from the shifted plan and its shifted
 multipliers; or the real-time iteration (:mod:`roadtrain.ocp.rti`): one Gauss-Newton QP per
 step on the linearisation about the shifted plan (condensed, qpOASES, by default; the first plan
-of a run comes from IPOPT). The stage functions run as compiled C by default
-(:mod:`roadtrain.ocp.compiled`; the ``SX`` interpreter where no C compiler is found).
+of a run comes from IPOPT). The stage functions are composed from compiled pieces by
+default (:mod:`roadtrain.ocp.composed`; the ``SX`` interpreter where no C compiler is found).
 
 Plants (:class:`Plant`): the one-track model the plan uses, or the two-track model with roll and
 load transfer of the same combination (thesis 4.3.1), driven by the same steer angle and
@@ -95,11 +95,11 @@ class MpcSettings:
     hessian: Hessian = Hessian.EXACT
     qp_solver: QpSolver = QpSolver.QPOASES
     plant: Plant = Plant.ONE_TRACK
-    #: stage functions as generated, compiled C (:mod:`roadtrain.ocp.compiled`; the ``SX``
-    #: interpreter where no C compiler is found). Off by default: the first build of a
-    #: combination's stage compiles for minutes (then it is cached on disk); the real-time
-    #: figures of ``benchmarks/bench_ocp.py`` are with it on.
-    compiled: bool = False
+    #: stage functions composed from compiled pieces (:mod:`roadtrain.ocp.composed`; the
+    #: ``SX`` interpreter where no C compiler is found or with ``ROADTRAIN_OCP_COMPILE=0``).
+    #: The first build of a combination compiles its pieces (~15-20 s on a busy 2-core
+    #: machine), then they are cached on disk.
+    compiled: bool = True
     #: carry IPOPT's multipliers (shifted) to the next step with the primal plan
     warm_multipliers: bool = True
 
