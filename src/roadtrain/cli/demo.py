@@ -108,7 +108,7 @@ def demo_command(
 
     check_output_dir(out)
 
-    from rich.progress import Progress, SpinnerColumn, TextColumn, TimeElapsedColumn
+    from rich.progress import Progress, SpinnerColumn, TextColumn
 
     from roadtrain.campaign.demo import STAGES, DemoSettings
     from roadtrain.errors import RoadtrainError
@@ -118,20 +118,24 @@ def demo_command(
     start = time.perf_counter()
     results = []
     try:
+        # each stage's own run time (a stage of the second process is done before it is shown,
+        # so a wall clock per progress line would read 0 s for it)
         with Progress(
-            SpinnerColumn(), TextColumn("{task.description}"), TimeElapsedColumn(), console=console
-        ) as bar:
-            overall = bar.add_task("demo", total=len(STAGES))
+            SpinnerColumn(), TextColumn("{task.description}"), TextColumn("{task.fields[took]}"),
+            console=console,
+        ) as bar:  # fmt: skip
+            overall = bar.add_task("demo", total=len(STAGES), took="")
             done = {}
             with _concurrent_stages(settings) as stages:
                 # this process's stages first (the floating one last), then the worker's
                 order = stages.local()
                 order += [name for name in STAGES if name not in order]
                 for name in order:
-                    task = bar.add_task(f"stage {name}", total=1)
+                    task = bar.add_task(f"stage {name}", total=1, took="")
                     done[name] = stages.result(name)
-                    bar.update(task, completed=1)
+                    bar.update(task, completed=1, took=f"{done[name].seconds:.1f} s")
                     bar.advance(overall)
+                bar.update(overall, took=f"{time.perf_counter() - start:.1f} s")
             results = [done[name] for name in STAGES]
     except RoadtrainError as exc:
         console.print(f"[bold red]error:[/] {exc}")
