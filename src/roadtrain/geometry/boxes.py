@@ -52,6 +52,7 @@ __all__ = [
     "min_gaps_kernel",
     "min_gaps_batch_kernel",
     "min_gaps_batch_kernel_parallel",
+    "min_gaps_batch_trig_kernel",
     "pairwise_gaps_kernel",
 ]
 
@@ -306,55 +307,12 @@ def min_gaps_kernel(
 ) -> None:
     """Fill ``gaps (T, U)`` [m] and ``nearest (T, U)`` (user index, -1 if none) in place.
 
-    ``units (T, U, 5)``, ``users (T, N, 5)``; compiled, no validation. A pair is skipped when
-    the circumscribed circles are apart by more than the best gap found so far (the lower bound
-    ``|c| - R_a - R_b`` of the module docstring); a user's heading is turned into cos/sin only
-    when a pair needs it.
+    ``units (T, U, 5)``, ``users (T, N, 5)``; compiled, no validation. One vehicle of
+    :func:`min_gaps_batch_kernel` (the same broad phase and exact gap).
     """
-    t_n, u_n, n_n = units.shape[0], units.shape[1], users.shape[1]
-    oc = np.empty(n_n)
-    os_ = np.empty(n_n)
-    orad = np.empty(n_n)
-    ready = np.zeros(n_n, dtype=np.bool_)
-    previous = np.full(u_n, -1, dtype=np.int64)
-    for t in range(t_n):
-        for j in range(n_n):
-            orad[j] = 0.5 * math.sqrt(users[t, j, 3] ** 2 + users[t, j, 4] ** 2)
-            ready[j] = False
-        for u in range(u_n):
-            ax = units[t, u, 0]
-            ay = units[t, u, 1]
-            hla = 0.5 * units[t, u, 3]
-            hwa = 0.5 * units[t, u, 4]
-            rad = math.sqrt(hla * hla + hwa * hwa)
-            ca = math.cos(units[t, u, 2])
-            sa = math.sin(units[t, u, 2])
-            best = np.inf
-            arg = -1
-            # the nearest user of the previous step first: a tight bound from the start
-            first = previous[u]
-            for k in range(-1, n_n):
-                j = first if k < 0 else k
-                if j < 0 or (k >= 0 and j == first):
-                    continue
-                dx = users[t, j, 0] - ax
-                dy = users[t, j, 1] - ay
-                reach = rad + orad[j] + max(best, 0.0)
-                if dx * dx + dy * dy > reach * reach:
-                    continue
-                if not ready[j]:
-                    oc[j] = math.cos(users[t, j, 2])
-                    os_[j] = math.sin(users[t, j, 2])
-                    ready[j] = True
-                g = _gap_cs_above(ax, ay, ca, sa, hla, hwa, users[t, j, 0], users[t, j, 1],
-                                  oc[j], os_[j], 0.5 * users[t, j, 3], 0.5 * users[t, j, 4],
-                                  best)  # fmt: skip
-                if g < best or (g == best and j < arg):
-                    best = g
-                    arg = j
-            gaps[t, u] = best
-            nearest[t, u] = arg
-            previous[u] = arg
+    min_gaps_batch_kernel(units.reshape((1,) + units.shape), users,
+                          gaps.reshape((1,) + gaps.shape),
+                          nearest.reshape((1,) + nearest.shape))  # fmt: skip
 
 
 @numba.njit(cache=True)
@@ -378,8 +336,30 @@ def min_gaps_batch_kernel(
     """
     c_n = units.shape[0]
     oc, os_, orad = _trig(users)
+    uc = np.empty(units.shape[:3])
+    us = np.empty(units.shape[:3])
     for c in range(c_n):
-        _min_gaps_of(c, units, users, oc, os_, orad, gaps, nearest)
+        _unit_trig(c, units, uc, us)
+        _min_gaps_of(c, units, uc, us, users, oc, os_, orad, gaps, nearest)
+
+
+@numba.njit(cache=True)
+def min_gaps_batch_trig_kernel(
+    units: FloatArray,
+    uc: FloatArray,
+    us: FloatArray,
+    users: FloatArray,
+    oc: FloatArray,
+    os_: FloatArray,
+    orad: FloatArray,
+    gaps: FloatArray,
+    nearest: IntArray,
+) -> None:
+    """:func:`min_gaps_batch_kernel` with the cos and sin of every unit's heading ``uc, us
+    (C, T, U)`` and the users' cos, sin and half diagonals ``oc, os_, orad (T, N)`` given (a
+    caller that has them computes no heading twice; the same numbers)."""
+    for c in range(units.shape[0]):
+        _min_gaps_of(c, units, uc, us, users, oc, os_, orad, gaps, nearest)
 
 
 @numba.njit(cache=True, parallel=True)
@@ -388,14 +368,28 @@ def min_gaps_batch_kernel_parallel(
 ) -> None:
     """:func:`min_gaps_batch_kernel` with the vehicles on numba's threads (the same numbers)."""
     oc, os_, orad = _trig(users)
+    uc = np.empty(units.shape[:3])
+    us = np.empty(units.shape[:3])
     for c in numba.prange(units.shape[0]):
-        _min_gaps_of(c, units, users, oc, os_, orad, gaps, nearest)
+        _unit_trig(c, units, uc, us)
+        _min_gaps_of(c, units, uc, us, users, oc, os_, orad, gaps, nearest)
+
+
+@numba.njit(cache=True)
+def _unit_trig(c: int, units: FloatArray, uc: FloatArray, us: FloatArray) -> None:
+    """cos and sin of the headings of vehicle ``c``'s unit boxes into ``uc, us (C, T, U)``."""
+    for t in range(units.shape[1]):
+        for u in range(units.shape[2]):
+            uc[c, t, u] = math.cos(units[c, t, u, 2])
+            us[c, t, u] = math.sin(units[c, t, u, 2])
 
 
 @numba.njit(cache=True)
 def _min_gaps_of(
     c: int,
     units: FloatArray,
+    uc: FloatArray,
+    us: FloatArray,
     users: FloatArray,
     oc: FloatArray,
     os_: FloatArray,
@@ -403,7 +397,7 @@ def _min_gaps_of(
     gaps: FloatArray,
     nearest: IntArray,
 ) -> None:
-    """:func:`min_gaps_batch_kernel` of vehicle ``c`` (users' cos, sin and radii given)."""
+    """:func:`min_gaps_batch_kernel` of vehicle ``c`` (units' and users' cos, sin given)."""
     t_n, u_n, n_n = units.shape[1], units.shape[2], users.shape[1]
     previous = np.full(u_n, -1, dtype=np.int64)
     seed = np.empty(u_n)
@@ -425,8 +419,8 @@ def _min_gaps_of(
                 seed[u] = np.inf
             else:
                 seed[u] = _gap_cs(
-                    units[c, t, u, 0], units[c, t, u, 1], math.cos(units[c, t, u, 2]),
-                    math.sin(units[c, t, u, 2]), 0.5 * units[c, t, u, 3],
+                    units[c, t, u, 0], units[c, t, u, 1], uc[c, t, u], us[c, t, u],
+                    0.5 * units[c, t, u, 3],
                     0.5 * units[c, t, u, 4], users[t, j, 0], users[t, j, 1], oc[t, j],
                     os_[t, j], 0.5 * users[t, j, 3], 0.5 * users[t, j, 4],
                 )  # fmt: skip
@@ -455,8 +449,8 @@ def _min_gaps_of(
             hla = 0.5 * units[c, t, u, 3]
             hwa = 0.5 * units[c, t, u, 4]
             rad = math.sqrt(hla * hla + hwa * hwa)
-            ca = math.cos(units[c, t, u, 2])
-            sa = math.sin(units[c, t, u, 2])
+            ca = uc[c, t, u]
+            sa = us[c, t, u]
             first = previous[u]
             best = seed[u]
             arg = first if best < np.inf else -1

@@ -18,23 +18,34 @@ import numpy as np
 from roadtrain.driver.kernel import (
     C_H,
     C_LANES,
+    C_X,
+    C_Y,
     P_DS,
     P_N,
     P_NL,
     P_ROAD,
     P_S0,
+    _col,
+    _dist2,
     _global_index,
     _interp,
     _lane_centre,
     _lane_width,
     _localise,
+    _locate,
 )
+from roadtrain.driver.kernel import _interp_at as _interp_at_k
 from roadtrain.jit import njit
 
 __all__ = [
     "road_margins",
     "road_margins_parallel",
+    "road_margins_trig",
+    "road_margins_trig_parallel",
     "fill_margins",
+    "margins_and_terms",
+    "heading_trig",
+    "stretch_boxes_cs",
     "unit_frenet",
     "stretch_boxes",
     "cost_terms",
@@ -109,12 +120,8 @@ def road_margins(  # type: ignore[no-untyped-def]
     axle ``d_c + a_k sin +- t_k |cos|``; the margins are those of every corner and axle end
     (equal to checking each point, to round-off).
     """
-    first, ax_off, ax_half = _axles_by_unit(box_geo, axle_geo)
-    for c in range(poses.shape[0]):
-        _road_margins_of(
-            c, params, poses, box_geo, first, ax_off, ax_half, target_final, boxes, road,
-            corridor,
-        )  # fmt: skip
+    trig = np.empty((2,) + poses.shape[:3])
+    road_margins_trig(params, poses, box_geo, axle_geo, target_final, boxes, trig, road, corridor)
 
 
 @njit(parallel=True)
@@ -122,12 +129,79 @@ def road_margins_parallel(  # type: ignore[no-untyped-def]
     params, poses, box_geo, axle_geo, target_final, boxes, road, corridor
 ):
     """:func:`road_margins` with the candidates on numba's threads (the same numbers)."""
+    trig = np.empty((2,) + poses.shape[:3])
     first, ax_off, ax_half = _axles_by_unit(box_geo, axle_geo)
     for c in numba.prange(poses.shape[0]):
         _road_margins_of(
-            c, params, poses, box_geo, first, ax_off, ax_half, target_final, boxes, road,
+            c, params, poses, box_geo, first, ax_off, ax_half, target_final, boxes, trig, road,
             corridor,
         )  # fmt: skip
+
+
+@njit
+def road_margins_trig(  # type: ignore[no-untyped-def]
+    params, poses, box_geo, axle_geo, target_final, boxes, trig, road, corridor
+):
+    """:func:`road_margins`, and ``trig (2, C, T, U)`` filled with the cos and sin of every
+    unit box's heading (for the gap kernel, which then computes no heading again)."""
+    first, ax_off, ax_half = _axles_by_unit(box_geo, axle_geo)
+    for c in range(poses.shape[0]):
+        _road_margins_of(
+            c, params, poses, box_geo, first, ax_off, ax_half, target_final, boxes, trig, road,
+            corridor,
+        )  # fmt: skip
+
+
+@njit(parallel=True)
+def road_margins_trig_parallel(  # type: ignore[no-untyped-def]
+    params, poses, box_geo, axle_geo, target_final, boxes, trig, road, corridor
+):
+    """:func:`road_margins_trig` with the candidates on numba's threads (the same numbers)."""
+    first, ax_off, ax_half = _axles_by_unit(box_geo, axle_geo)
+    for c in numba.prange(poses.shape[0]):
+        _road_margins_of(
+            c, params, poses, box_geo, first, ax_off, ax_half, target_final, boxes, trig, road,
+            corridor,
+        )  # fmt: skip
+
+
+@njit
+def _localise_frame(params, px, py, guess):  # type: ignore[no-untyped-def]
+    """:func:`~roadtrain.driver.kernel._localise` (the same arithmetic, bit for bit), also
+    returning the sine and cosine of the road heading at the station it finds: ``(s, d,
+    index, sin h_r, cos h_r)``."""
+    n = int(params[P_N])
+    i = min(max(guess, 0), n - 1)
+    best = _dist2(params, i, px, py)
+    while i + 1 < n and _dist2(params, i + 1, px, py) < best:
+        i += 1
+        best = _dist2(params, i, px, py)
+    while i > 0 and _dist2(params, i - 1, px, py) < best:
+        i -= 1
+        best = _dist2(params, i, px, py)
+    s_best = params[P_S0] + i * params[P_DS]
+    d_best = math.inf
+    for j in (i - 1, i):
+        if j < 0 or j + 1 >= n:
+            continue
+        ax, ay = _col(params, C_X, j), _col(params, C_Y, j)
+        bx, by = _col(params, C_X, j + 1), _col(params, C_Y, j + 1)
+        ex, ey = bx - ax, by - ay
+        ll = ex * ex + ey * ey
+        w = ((px - ax) * ex + (py - ay) * ey) / ll
+        w = min(max(w, 0.0), 1.0)
+        qx, qy = ax + w * ex, ay + w * ey
+        dd = (px - qx) ** 2 + (py - qy) ** 2
+        if dd < d_best:
+            d_best = dd
+            s_best = params[P_S0] + (j + w) * params[P_DS]
+    i_s, w_s = _locate(params, s_best)
+    h = _interp_at_k(params, C_H, i_s, w_s)
+    x0, y0 = _interp_at_k(params, C_X, i_s, w_s), _interp_at_k(params, C_Y, i_s, w_s)
+    sh = math.sin(h)
+    ch = math.cos(h)
+    d = -(px - x0) * sh + (py - y0) * ch
+    return s_best, d, i, sh, ch
 
 
 @njit
@@ -154,9 +228,9 @@ def _axles_by_unit(box_geo, axle_geo):  # type: ignore[no-untyped-def]
 
 @njit
 def _road_margins_of(  # type: ignore[no-untyped-def]
-    c, params, poses, box_geo, first, ax_off, ax_half, target_final, boxes, road, corridor
+    c, params, poses, box_geo, first, ax_off, ax_half, target_final, boxes, trig, road, corridor
 ):
-    """:func:`road_margins` of candidate ``c``."""
+    """:func:`road_margins_trig` of candidate ``c``."""
     n_t, n_u = poses.shape[1], poses.shape[2]
     nl = int(params[P_NL])
     guess = np.zeros(n_u, dtype=np.int64)
@@ -178,16 +252,19 @@ def _road_margins_of(  # type: ignore[no-untyped-def]
             boxes[c, t, u, 2] = psi
             boxes[c, t, u, 3] = box_geo[u, 1]
             boxes[c, t, u, 4] = box_geo[u, 2]
+            trig[0, c, t, u] = cp
+            trig[1, c, t, u] = sp
             if t == 0:
                 guess[u] = _global_index(params, cx, cy)
-            s, d, idx = _localise(params, cx, cy, guess[u])
+            # the road heading at s is the one _localise interpolates: its sine and cosine
+            # are taken from there (the same numbers)
+            s, d, idx, sh, ch = _localise_frame(params, cx, cy, guess[u])
             guess[u] = idx
             if u == 0:
                 s_ref = s
             i, w = _sample_at(params, s)
-            hr = _interp_at(params, C_H, i, w)
-            nx = -math.sin(hr)
-            ny = math.cos(hr)
+            nx = -sh
+            ny = ch
             # sin and cos of the heading relative to the road (projections on its normal)
             sr = nx * cp + ny * sp
             cr = ny * cp - nx * sp
@@ -239,35 +316,71 @@ def fill_margins(  # type: ignore[no-untyped-def]
     ``[lateral limit, gap margin, edge margin, max steer, max steer rate, friction, dt]``. The
     steering rate is the backward difference (the first step takes the second's).
     """
-    n_c, n_t, n_u = units_out.shape[0], units_out.shape[1], units_out.shape[2]
+    inputs = steer.reshape(steer.shape + (1,))
+    for c in range(units_out.shape[0]):
+        _fill_margins_of(c, units_out, axles_out, inputs, 0, road, corridor, gaps, limits, values)
+
+
+@njit
+def _fill_margins_of(  # type: ignore[no-untyped-def]
+    c, units_out, axles_out, inputs, steer_col, road, corridor, gaps, limits, values
+):
+    """:func:`fill_margins` of candidate ``c``, the road-wheel angle in column ``steer_col``
+    of ``inputs (C, T, n)``."""
+    n_t, n_u = units_out.shape[1], units_out.shape[2]
     n_a = axles_out.shape[2]
     a_lim, g_margin, e_margin = limits[0], limits[1], limits[2]
     d_max, r_max, mu, dt = limits[3], limits[4], limits[5], limits[6]
-    for c in range(n_c):
+    k0 = steer_col
+    for t in range(n_t):
+        ay = 0.0
+        gap = math.inf
+        for u in range(n_u):
+            ay = max(ay, abs(units_out[c, t, u, 7]))
+            gap = min(gap, gaps[c, t, u])
+        use = -math.inf
+        for a in range(n_a):
+            fz = max(axles_out[c, t, a, 3], 1.0)
+            fx = axles_out[c, t, a, 1]
+            fy = axles_out[c, t, a, 2]
+            use = max(use, math.sqrt(fx * fx + fy * fy) / (mu * fz))
+        if n_t > 1:
+            k = t if t > 0 else 1
+            rate = (inputs[c, k, k0] - inputs[c, k - 1, k0]) / dt
+        else:
+            rate = 0.0
+        values[c, 0, t] = a_lim - ay
+        values[c, 1, t] = road[c, t] - e_margin
+        values[c, 2, t] = corridor[c, t] - e_margin
+        values[c, 3, t] = gap - g_margin
+        values[c, 4, t] = d_max - abs(inputs[c, t, k0])
+        values[c, 5, t] = r_max - abs(rate)
+        values[c, 6, t] = 1.0 - use
+
+
+@njit
+def margins_and_terms(  # type: ignore[no-untyped-def]
+    units_out, axles_out, inputs, xs, nq, road, corridor, gaps, braking, lag, limits, values,
+    terms, violated,
+):  # fmt: skip
+    """The margins of :func:`fill_margins` and the terms of :func:`cost_terms` in one pass.
+
+    ``inputs (C, T, n_inputs)`` (road-wheel angle in column 0) and ``xs (C, T, n_states)``
+    (speed in column ``nq``) as recorded; ``braking (C, T)`` [m/s^2] is the hardest braking a
+    candidate imposes (follower-braking margin ``limits[7] - braking``, ``limits[7]`` the
+    comfortable deceleration) and ``lag (C, T)`` [s] the lag-gap margins, copied to row 8.
+    ``limits`` is that of :func:`fill_margins` followed by the comfortable deceleration.
+    Fills ``values (C, K, T)``, ``terms (C, 4)`` and ``violated (C,)`` in place, the same
+    numbers as :func:`fill_margins`, then :func:`cost_terms` on the full margins.
+    """
+    n_t = units_out.shape[1]
+    comfortable = limits[7]
+    for c in range(units_out.shape[0]):
+        _fill_margins_of(c, units_out, axles_out, inputs, 0, road, corridor, gaps, limits, values)
         for t in range(n_t):
-            ay = 0.0
-            gap = math.inf
-            for u in range(n_u):
-                ay = max(ay, abs(units_out[c, t, u, 7]))
-                gap = min(gap, gaps[c, t, u])
-            use = -math.inf
-            for a in range(n_a):
-                fz = max(axles_out[c, t, a, 3], 1.0)
-                fx = axles_out[c, t, a, 1]
-                fy = axles_out[c, t, a, 2]
-                use = max(use, math.sqrt(fx * fx + fy * fy) / (mu * fz))
-            if n_t > 1:
-                k = t if t > 0 else 1
-                rate = (steer[c, k] - steer[c, k - 1]) / dt
-            else:
-                rate = 0.0
-            values[c, 0, t] = a_lim - ay
-            values[c, 1, t] = road[c, t] - e_margin
-            values[c, 2, t] = corridor[c, t] - e_margin
-            values[c, 3, t] = gap - g_margin
-            values[c, 4, t] = d_max - abs(steer[c, t])
-            values[c, 5, t] = r_max - abs(rate)
-            values[c, 6, t] = 1.0 - use
+            values[c, 7, t] = comfortable - braking[c, t]
+            values[c, 8, t] = lag[c, t]
+        _cost_terms_of(c, xs, nq, units_out, 7, values, gaps, limits[6], terms, violated)
 
 
 @njit
@@ -304,6 +417,32 @@ def stretch_boxes(boxes, speed, time_gap, out):  # type: ignore[no-untyped-def]
 
 
 @njit
+def heading_trig(boxes, cs, sn):  # type: ignore[no-untyped-def]
+    """Fill ``cs, sn (T, M)`` with the cos and sin of the headings of boxes ``(T, M, 5)``."""
+    for t in range(boxes.shape[0]):
+        for m in range(boxes.shape[1]):
+            cs[t, m] = math.cos(boxes[t, m, 2])
+            sn[t, m] = math.sin(boxes[t, m, 2])
+
+
+@njit
+def stretch_boxes_cs(boxes, speed, time_gap, cs, sn, out, rad):  # type: ignore[no-untyped-def]
+    """:func:`stretch_boxes` with the cos and sin of the headings ``cs, sn (T, M)`` given (the
+    same numbers), also filling ``rad (T, M)`` with the stretched boxes' half diagonals [m] (as
+    the gap kernel computes them)."""
+    n_t, n_m = boxes.shape[0], boxes.shape[1]
+    for t in range(n_t):
+        for m in range(n_m):
+            extra = speed[t, m] * time_gap[m]
+            out[t, m, 0] = boxes[t, m, 0] + 0.5 * extra * cs[t, m]
+            out[t, m, 1] = boxes[t, m, 1] + 0.5 * extra * sn[t, m]
+            out[t, m, 2] = boxes[t, m, 2]
+            out[t, m, 3] = boxes[t, m, 3] + extra
+            out[t, m, 4] = boxes[t, m, 4]
+            rad[t, m] = 0.5 * math.sqrt(out[t, m, 3] ** 2 + out[t, m, 4] ** 2)
+
+
+@njit
 def cost_terms(speed, ay, values, gaps, dt, out, violated):  # type: ignore[no-untyped-def]
     """The arbiter's per-candidate terms in one pass (:mod:`roadtrain.tsp.arbiter`).
 
@@ -314,42 +453,53 @@ def cost_terms(speed, ay, values, gaps, dt, out, violated):  # type: ignore[no-u
     [m] (NaN if any value is, as numpy's max and min), and ``violated (C,)`` with whether any
     margin is negative (a NaN margin counts as met, as ``values < 0`` does).
     """
-    n_c, n_t = speed.shape[0], speed.shape[1]
-    n_u = ay.shape[2]
+    sp = speed.reshape(speed.shape + (1,))
+    a = ay.reshape(ay.shape + (1,))
+    for c in range(speed.shape[0]):
+        _cost_terms_of(c, sp, 0, a, 0, values, gaps, dt, out, violated)
+
+
+@njit
+def _cost_terms_of(  # type: ignore[no-untyped-def]
+    c, xs, v_col, units_out, ay_col, values, gaps, dt, out, violated
+):
+    """:func:`cost_terms` of candidate ``c``: the speed in column ``v_col`` of ``xs (C, T,
+    .)``, the lateral accelerations in column ``ay_col`` of ``units_out (C, T, U, .)``."""
+    n_t = xs.shape[1]
+    n_u = units_out.shape[2]
     n_k = values.shape[1]
-    for c in range(n_c):
-        dist = 0.0
-        for t in range(1, n_t):
-            dist += 0.5 * (speed[c, t] + speed[c, t - 1])
-        out[c, 0] = dist * dt
-        acc2 = 0.0
-        n_j = n_t - 2
-        for t in range(n_j):
-            a0 = (speed[c, t + 1] - speed[c, t]) / dt
-            a1 = (speed[c, t + 2] - speed[c, t + 1]) / dt
-            jerk = (a1 - a0) / dt
-            acc2 += jerk * jerk
-        out[c, 1] = math.sqrt(acc2 / n_j) if n_j > 0 else 0.0
-        peak = 0.0
-        low = math.inf
+    dist = 0.0
+    for t in range(1, n_t):
+        dist += 0.5 * (xs[c, t, v_col] + xs[c, t - 1, v_col])
+    out[c, 0] = dist * dt
+    acc2 = 0.0
+    n_j = n_t - 2
+    for t in range(n_j):
+        a0 = (xs[c, t + 1, v_col] - xs[c, t, v_col]) / dt
+        a1 = (xs[c, t + 2, v_col] - xs[c, t + 1, v_col]) / dt
+        jerk = (a1 - a0) / dt
+        acc2 += jerk * jerk
+    out[c, 1] = math.sqrt(acc2 / n_j) if n_j > 0 else 0.0
+    peak = 0.0
+    low = math.inf
+    for t in range(n_t):
+        for u in range(n_u):
+            # NaN (a diverged candidate) wins, as in numpy's max and min
+            a = abs(units_out[c, t, u, ay_col])
+            if a != a:
+                peak = math.nan
+            elif a > peak:
+                peak = a
+            g = gaps[c, t, u]
+            if g != g:
+                low = math.nan
+            elif g < low:
+                low = g
+    out[c, 2] = peak
+    out[c, 3] = low
+    bad = False
+    for k in range(n_k):
         for t in range(n_t):
-            for u in range(n_u):
-                # NaN (a diverged candidate) wins, as in numpy's max and min
-                a = abs(ay[c, t, u])
-                if a != a:
-                    peak = math.nan
-                elif a > peak:
-                    peak = a
-                g = gaps[c, t, u]
-                if g != g:
-                    low = math.nan
-                elif g < low:
-                    low = g
-        out[c, 2] = peak
-        out[c, 3] = low
-        bad = False
-        for k in range(n_k):
-            for t in range(n_t):
-                if values[c, k, t] < 0.0:
-                    bad = True
-        violated[c] = bad
+            if values[c, k, t] < 0.0:
+                bad = True
+    violated[c] = bad

@@ -29,13 +29,21 @@ from roadtrain.driver import (
 from roadtrain.driver import kernel as K
 from roadtrain.driver.controller import run_rows
 from roadtrain.errors import RoadtrainValidationError
-from roadtrain.geometry import nearest_users
+from roadtrain.geometry import min_gaps_batch_trig_kernel, nearest_users
 from roadtrain.models.rollover import static_rollover_threshold
 from roadtrain.tsp.arbiter import Choice, choose
 from roadtrain.tsp.candidates import Candidate, Manoeuvre, candidate_rows, rebase_state
 from roadtrain.tsp.config import TrafficModel, TSPConfig, lateral_limit
 from roadtrain.tsp.constraints import CONSTRAINTS, Margins, check
-from roadtrain.tsp.kernels import cost_terms, road_margins, road_margins_parallel, unit_frenet
+from roadtrain.tsp.kernels import (
+    cost_terms,
+    heading_trig,
+    margins_and_terms,
+    road_margins_trig,
+    road_margins_trig_parallel,
+    stretch_boxes_cs,
+    unit_frenet,
+)
 from roadtrain.tsp.lag_gap import lag_gap_margins
 from roadtrain.tsp.traffic_forecast import UserForecast, conditioned_forecast, stretch
 
@@ -169,6 +177,7 @@ class TrafficSituationPredictor:
         self._eye = float(self.driver._params[K.P_EYE])
         self._front = float(self.driver._params[K.P_FRONT])
         self._length = float(self.driver._params[K.P_LENGTH])
+        self._zeros: FloatArray | None = None
 
     def driver_row(
         self, window: RoadSamples, lane_id: int, leads: Sequence[LeadObject]
@@ -280,11 +289,14 @@ class TrafficSituationPredictor:
         ``(T, M, 5)`` stretched forward by its speed ``(T, M)`` times the time gap, but not
         beyond where it already is now (a follower that closed in by itself makes no candidate
         infeasible); ``now`` holds the subject's unit boxes now ``(1, U, 5)``."""
+        return stretch(boxes, speed, self._lag_allowed(boxes, speed, now))
+
+    def _lag_allowed(self, boxes: FloatArray, speed: FloatArray, now: FloatArray) -> FloatArray:
+        """The time [s] each road user's box is stretched by in :meth:`_lag_gap`, ``(M,)``."""
         cfg = self.config
         now_gap = nearest_users(boxes[:1], now)[0][0]  # (M,)
         room = np.maximum(now_gap - cfg.gap_margin, 0.0)
-        allowed = np.minimum(cfg.time_gap, room / np.maximum(speed[0], 0.1))
-        return stretch(boxes, speed, allowed)
+        return np.minimum(cfg.time_gap, room / np.maximum(speed[0], 0.1))
 
     def _prepare(self, sit: Situation) -> tuple[Any, ...]:
         """Candidates, base row, rows, states, start states and window offset of a situation."""
@@ -301,6 +313,109 @@ class TrafficSituationPredictor:
         )
         x0s = np.repeat(np.asarray(x, dtype=float)[None, :], len(cands), axis=0)
         return cands, base, rows, states, x0s, offset
+
+    def _margins(
+        self,
+        base: FloatArray,
+        boxes: FloatArray,
+        trig: FloatArray,
+        xs: FloatArray,
+        us: FloatArray,
+        units: FloatArray,
+        axles: FloatArray,
+        users: UserForecast,
+        target_final: NDArray[np.int64],
+        starts: NDArray[np.bool_],
+        road: FloatArray,
+        corridor: FloatArray,
+    ) -> tuple[Margins, FloatArray, NDArray[np.bool_]]:
+        """Margins and the arbiter's terms of one forecast for every candidate: the lag gap,
+        the stretched user boxes, the gap kernel and one pass for the margins and terms (the
+        numbers of :func:`~roadtrain.tsp.constraints.check` and
+        :func:`~roadtrain.tsp.kernels.cost_terms`, every heading's cos and sin computed once)."""
+        cfg = self.config
+        n, n_t, n_u = boxes.shape[:3]
+        lag, _ = lag_gap_margins(base, boxes, users.boxes, users.speed, target_final,
+                                 cfg.lag_time_gap, users.time_gap, starts)  # fmt: skip
+        gaps = np.full((n, n_t, n_u), np.inf)
+        nearest = np.full((n, n_t, n_u), -1, dtype=np.int64)
+        m = users.n_boxes
+        if m:
+            ub = np.ascontiguousarray(users.boxes, dtype=float)
+            if users.cos is not None and users.sin is not None:
+                cs, sn = users.cos, users.sin
+            else:
+                cs, sn = np.empty((n_t, m)), np.empty((n_t, m))
+                heading_trig(ub, cs, sn)
+            rad = np.empty((n_t, m))
+            if cfg.time_gap > 0.0 and users.speed is not None:
+                allowed = self._lag_allowed(ub, users.speed, boxes[0, :1])
+                stretched = np.empty_like(ub)
+                speed = np.ascontiguousarray(users.speed, dtype=float)
+                stretch_boxes_cs(ub, speed, allowed, cs, sn, stretched, rad)
+                ub = stretched
+            else:
+                stretch_boxes_cs(ub, np.zeros((n_t, m)), np.zeros(m), cs, sn, ub.copy(), rad)
+            min_gaps_batch_trig_kernel(boxes, trig[0], trig[1], ub, cs, sn, rad, gaps, nearest)
+        limits = np.array(
+            [self.lateral_limit, cfg.gap_margin, cfg.edge_margin, cfg.max_steer,
+             cfg.max_steer_rate, cfg.friction, cfg.dt, cfg.comfortable_deceleration]
+        )  # fmt: skip
+        values = np.empty((n, len(CONSTRAINTS), n_t))
+        terms = np.empty((n, 4))
+        broken = np.empty(n, dtype=np.bool_)
+        margins_and_terms(
+            units, axles, us, xs, self.model.nq, road, corridor, gaps, self._no_braking(n, n_t),
+            lag, limits, values, terms, broken,
+        )  # fmt: skip
+        return Margins(values=values, unit_gaps=gaps, nearest=nearest), terms, broken
+
+    def _no_braking(self, n: int, n_t: int) -> FloatArray:
+        """Zeros ``(n, n_t)``: no braking imposed (kept between cycles; read only)."""
+        z = self._zeros
+        if z is None or z.shape != (n, n_t):
+            z = self._zeros = np.zeros((n, n_t))
+        return z
+
+    def _conditioned_margins(
+        self,
+        base: FloatArray,
+        boxes: FloatArray,
+        xs: FloatArray,
+        us: FloatArray,
+        units: FloatArray,
+        axles: FloatArray,
+        users: UserForecast,
+        target_final: NDArray[np.int64],
+        starts: NDArray[np.bool_],
+        road: FloatArray,
+        corridor: FloatArray,
+    ) -> tuple[Margins, dict[str, float]]:
+        """Margins with the road users predicted per candidate by the conditioned IDM."""
+        cfg = self.config
+        n = boxes.shape[0]
+        tic = _time.perf_counter()
+        frenet = np.empty(boxes.shape[:3] + (3,))
+        unit_frenet(base, boxes, frenet)
+        user_boxes, speeds, imposed = conditioned_forecast(
+            users, frenet, self.box_geo, xs[:, :, self.model.nq], horizon=cfg.horizon,
+            dt=cfg.dt,
+        )  # fmt: skip
+        timings = {"conditioned traffic": _time.perf_counter() - tic}
+        lag, _ = lag_gap_margins(base, boxes, user_boxes, speeds, target_final,
+                                 cfg.lag_time_gap, users.time_gap, starts)  # fmt: skip
+        if cfg.time_gap > 0.0:
+            for c in range(n):
+                user_boxes[c] = self._lag_gap(user_boxes[c], speeds[c], boxes[0, :1])
+        margins = check(
+            units_out=units, axles_out=axles, inputs=us, unit_boxes=boxes, road=road,
+            corridor=corridor, users=user_boxes, dt=cfg.dt, lateral_limit=self.lateral_limit,
+            gap_margin=cfg.gap_margin, edge_margin=cfg.edge_margin, max_steer=cfg.max_steer,
+            max_steer_rate=cfg.max_steer_rate, friction=cfg.friction, imposed_braking=imposed,
+            comfortable_deceleration=cfg.comfortable_deceleration, parallel=cfg.parallel,
+            lag_gap=lag,
+        )  # fmt: skip
+        return margins, timings
 
     def _evaluate(
         self,
@@ -330,79 +445,43 @@ class TrafficSituationPredictor:
         infeasible = states[:, K.S_INFEASIBLE] > 0.5
         tac = _time.perf_counter()
         n_t = xs.shape[1]
-        boxes = np.empty((n, n_t, self.box_geo.shape[0], 5))
+        n_u = self.box_geo.shape[0]
+        boxes = np.empty((n, n_t, n_u, 5))
+        trig = np.empty((2, n, n_t, n_u))
         road = np.empty((n, n_t))
         corridor = np.empty((n, n_t))
         target_final = states[:, K.S_TARGET].astype(np.int64)
         starts = np.array([c.manoeuvre.is_lane_change for c in cands])
-        (road_margins_parallel if cfg.parallel else road_margins)(
-            base,
-            np.ascontiguousarray(poses),
-            self.box_geo,
-            self.axle_geo,
-            target_final,
-            boxes,
-            road,
-            corridor,
-        )
+        (road_margins_trig_parallel if cfg.parallel else road_margins_trig)(
+            base, poses, self.box_geo, self.axle_geo, target_final, boxes, trig, road, corridor
+        )  # fmt: skip
         if users.boxes.shape[0] != n_t:
             raise RoadtrainValidationError(
                 "users.boxes", users.boxes.shape, f"needs {n_t} steps (the prediction grid)"
             )
-        user_boxes = users.boxes
-        imposed = None
         extra_timings: dict[str, float] = {}
         if (
             cfg.traffic is TrafficModel.CONDITIONED_IDM
             and users.snapshot is not None
             and users.n_boxes
         ):
-            tic = _time.perf_counter()
-            frenet = np.empty(boxes.shape[:3] + (3,))
-            unit_frenet(base, boxes, frenet)
-            user_boxes, speeds, imposed = conditioned_forecast(
-                users, frenet, self.box_geo, xs[:, :, self.model.nq], horizon=cfg.horizon,
-                dt=cfg.dt,
+            margins, extra_timings = self._conditioned_margins(
+                base, boxes, xs, us, units, axles, users, target_final, starts, road, corridor
             )  # fmt: skip
-            extra_timings["conditioned traffic"] = _time.perf_counter() - tic
-            lag, _ = lag_gap_margins(base, boxes, user_boxes, speeds, target_final,
-                                     cfg.lag_time_gap, users.time_gap, starts)  # fmt: skip
-            if cfg.time_gap > 0.0:
-                for c in range(n):
-                    user_boxes[c] = self._lag_gap(user_boxes[c], speeds[c], boxes[0, :1])
+            terms = np.empty((n, 4))
+            broken = np.empty(n, dtype=np.bool_)
+            tuc = _time.perf_counter()
+            cost_terms(
+                np.ascontiguousarray(xs[:, :, self.model.nq]),
+                np.ascontiguousarray(units[..., 7]), margins.values, margins.unit_gaps, cfg.dt,
+                terms, broken,
+            )  # fmt: skip
         else:
-            lag, _ = lag_gap_margins(base, boxes, users.boxes, users.speed, target_final,
-                                     cfg.lag_time_gap, users.time_gap, starts)  # fmt: skip
-            if cfg.time_gap > 0.0 and users.speed is not None and users.n_boxes:
-                user_boxes = self._lag_gap(users.boxes, users.speed, boxes[0, :1])
-        margins = check(
-            units_out=units,
-            axles_out=axles,
-            inputs=us,
-            unit_boxes=boxes,
-            road=road,
-            corridor=corridor,
-            users=user_boxes,
-            dt=cfg.dt,
-            lateral_limit=self.lateral_limit,
-            gap_margin=cfg.gap_margin,
-            edge_margin=cfg.edge_margin,
-            max_steer=cfg.max_steer,
-            max_steer_rate=cfg.max_steer_rate,
-            friction=cfg.friction,
-            imposed_braking=imposed,
-            comfortable_deceleration=cfg.comfortable_deceleration,
-            parallel=cfg.parallel,
-            lag_gap=lag,
-        )
-        tuc = _time.perf_counter()
-        # distance covered, rms jerk, peak |a_y|, least gap and any violation: one pass
-        terms = np.empty((n, 4))
-        broken = np.empty(n, dtype=np.bool_)
-        cost_terms(
-            np.ascontiguousarray(xs[:, :, self.model.nq]), np.ascontiguousarray(units[..., 7]),
-            margins.values, margins.unit_gaps, cfg.dt, terms, broken,
-        )  # fmt: skip
+            margins, terms, broken = self._margins(
+                base, boxes, trig, xs, us, units, axles, users, target_final, starts, road,
+                corridor,
+            )  # fmt: skip
+            tuc = _time.perf_counter()
         ends_right = states[:, K.S_TARGET] < 0.5
         violated = broken | ~ok
         choice = choose(

@@ -24,7 +24,7 @@ from roadtrain.traffic.prediction import (
     Predictor,
     SubjectPath,
 )
-from roadtrain.tsp.kernels import stretch_boxes
+from roadtrain.tsp.kernels import heading_trig, stretch_boxes, stretch_boxes_cs
 
 __all__ = ["UserForecast", "forecast_users", "conditioned_forecast"]
 
@@ -46,6 +46,10 @@ class UserForecast:
     snapshot: TrafficSnapshot | None = None
     table: LaneTable | None = None
     time_gap: float = field(default=0.0, metadata={"unit": "s"})
+    #: cos and sin of every box's heading ``(T, N)`` (computed once per forecast; ``None``:
+    #: not given, the predictor computes them)
+    cos: FloatArray | None = None
+    sin: FloatArray | None = None
 
     @property
     def n_boxes(self) -> int:
@@ -80,11 +84,17 @@ def forecast_users(
         return UserForecast(np.arange(n_t, dtype=np.float64) * dt, empty, np.zeros(0, np.int64), ())
     model = predictor or ConstantAccelerationPredictor()
     traffic = model.predict(snap, table, horizon=horizon, dt=dt)
-    boxes = np.array(traffic.boxes[:n_t], dtype=float)
+    boxes = np.ascontiguousarray(traffic.boxes[:n_t], dtype=float)
     owner = np.asarray(traffic.owner, dtype=np.int64)
     speed = np.ascontiguousarray(np.maximum(traffic.paths.speed[owner, :n_t], 0.0).T)
+    cs = np.empty(boxes.shape[:2])
+    sn = np.empty(boxes.shape[:2])
+    heading_trig(boxes, cs, sn)
     if time_gap > 0.0:
-        boxes = stretch(boxes, speed, time_gap * np.ones(owner.size))
+        out = np.empty_like(boxes)
+        stretch_boxes_cs(boxes, speed, time_gap * np.ones(owner.size), cs, sn, out,
+                         np.empty(boxes.shape[:2]))  # fmt: skip
+        boxes = out
     rear = snap.s - snap.lengths
     ahead = np.flatnonzero(rear > subject_front - 1.0)
     ahead = ahead[np.argsort(rear[ahead])][:MAX_LEADS]
@@ -96,7 +106,9 @@ def forecast_users(
     lanes = [lane if lane in sampled else 0 for lane in snap.lane[ahead].tolist()]
     leads = _leads(position, speeds, accel, lanes)
     times = np.asarray(traffic.times[:n_t], dtype=np.float64)
-    return UserForecast(times, boxes, owner, leads, speed, snap, table, float(time_gap))
+    return UserForecast(
+        times, boxes, owner, leads, speed, snap, table, float(time_gap), cos=cs, sin=sn
+    )
 
 
 def _leads(
