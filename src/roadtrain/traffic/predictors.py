@@ -30,6 +30,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from roadtrain.errors import RoadtrainValidationError
+from roadtrain.jit import njit
 from roadtrain.quantities import check_positive, quantity
 from roadtrain.traffic.kernel import AMAX, idm_rollout_kernel
 from roadtrain.traffic.lane_table import LaneTable
@@ -52,6 +53,8 @@ __all__ = [
     "ConstantAccelerationPredictor",
     "IDMPredictor",
     "ConditionedIDMPredictor",
+    "kinematic_paths",
+    "overall_lengths",
 ]
 
 FloatArray = NDArray[np.float64]
@@ -133,32 +136,112 @@ def _forecast(
     return PredictedTraffic(paths=paths, boxes=boxes, owner=owner, unit=unit)
 
 
+@njit
+def _kinematic_paths(  # type: ignore[no-untyped-def]
+    t, s0, d0, v0, a0, lat, lo, hi, moving, accelerate, s_out, d_out, v_out
+):
+    """Fill the lane paths ``(N, T)`` of constant velocity (``accelerate`` false) or constant
+    acceleration until standstill, the arithmetic of :func:`~roadtrain.traffic.prediction.predict`
+    element by element (the same numbers): ``s = s0 + v0 te + a te^2 / 2`` with ``te =
+    min(t, -v0 / a)`` for ``a < 0``, ``v = max(v0 + a te, 0)``; a road user ``moving`` to
+    another lane goes on at lateral speed ``lat`` [m/s], its offset clipped to ``[lo, hi]``."""
+    for i in range(s0.shape[0]):
+        t_stop = -v0[i] / a0[i] if a0[i] < 0.0 else math.inf
+        for k in range(t.shape[0]):
+            if accelerate:
+                te = t[k] if t[k] <= t_stop else t_stop  # NaN t_stop: NaN, as np.minimum
+                s_out[i, k] = s0[i] + v0[i] * te + 0.5 * a0[i] * te * te
+                v = v0[i] + a0[i] * te
+                v_out[i, k] = v if not v < 0.0 else 0.0
+            else:
+                s_out[i, k] = s0[i] + v0[i] * t[k]
+                v_out[i, k] = v0[i]
+            if moving[i]:
+                d = d0[i] + lat[i] * t[k]
+                d_out[i, k] = min(max(d, lo[i]), hi[i])
+            else:
+                d_out[i, k] = d0[i]
+
+
+def kinematic_paths(
+    snap: TrafficSnapshot, table: LaneTable, *, horizon: float, dt: float, accelerate: bool
+) -> Prediction:
+    """The constant-velocity or constant-acceleration lane paths of
+    :func:`~roadtrain.traffic.prediction.predict` (the same numbers) in one compiled pass."""
+    check_positive("horizon", horizon)
+    check_positive("dt", dt)
+    steps = math.ceil(horizon / dt - 1e-9)
+    t: FloatArray = np.arange(steps + 1, dtype=np.float64) * float(dt)
+    n = snap.size
+    moving = snap.target_lane != snap.lane
+    lo = np.zeros(n)
+    hi = np.zeros(n)
+    if moving.any():
+        idx = np.flatnonzero(moving)
+        goal = table.centre(table.indices(snap.target_lane[idx]), snap.s[idx])
+        lo[idx] = np.minimum(snap.d[idx], goal)
+        hi[idx] = np.maximum(snap.d[idx], goal)
+    s_out = np.empty((n, t.size))
+    d_out = np.empty((n, t.size))
+    v_out = np.empty((n, t.size))
+    _kinematic_paths(
+        t, np.ascontiguousarray(snap.s, dtype=np.float64),
+        np.ascontiguousarray(snap.d, dtype=np.float64),
+        np.ascontiguousarray(snap.speed, dtype=np.float64),
+        np.ascontiguousarray(snap.acceleration, dtype=np.float64),
+        np.ascontiguousarray(snap.lateral_speed, dtype=np.float64), lo, hi, moving,
+        bool(accelerate), s_out, d_out, v_out,
+    )  # fmt: skip
+    model = (
+        PredictionModel.CONSTANT_ACCELERATION if accelerate else PredictionModel.CONSTANT_VELOCITY
+    )
+    return Prediction(model=model, times=t, ids=snap.ids.copy(), s=s_out, d=d_out, speed=v_out)
+
+
 @dataclass(frozen=True, slots=True, kw_only=True)
-class ConstantVelocityPredictor:
+class _KinematicPredictor:
+    """Constant velocity or constant acceleration along the lanes (lane changes under way go
+    on), boxes per unit along the paths: the two differ only in :attr:`_ACCELERATE`."""
+
+    articulation: Articulation = Articulation()
+    _ACCELERATE = False
+
+    def predict(self, snap: TrafficSnapshot, table: LaneTable, *, horizon: float, dt: float,
+                subject: SubjectPath | None = None) -> PredictedTraffic:  # fmt: skip
+        """See :class:`Predictor`."""
+        paths = kinematic_paths(snap, table, horizon=horizon, dt=dt,
+                                accelerate=self._ACCELERATE)  # fmt: skip
+        return _forecast(paths, snap, table, self.articulation)
+
+
+@dataclass(frozen=True, slots=True, kw_only=True)
+class ConstantVelocityPredictor(_KinematicPredictor):
     """Every road user keeps its speed along its lane (lane changes under way go on)."""
 
-    articulation: Articulation = Articulation()
-
-    def predict(self, snap: TrafficSnapshot, table: LaneTable, *, horizon: float, dt: float,
-                subject: SubjectPath | None = None) -> PredictedTraffic:  # fmt: skip
-        """See :class:`Predictor`."""
-        paths = predict(snap, table, horizon=horizon, dt=dt,
-                        model=PredictionModel.CONSTANT_VELOCITY)  # fmt: skip
-        return _forecast(paths, snap, table, self.articulation)
-
 
 @dataclass(frozen=True, slots=True, kw_only=True)
-class ConstantAccelerationPredictor:
+class ConstantAccelerationPredictor(_KinematicPredictor):
     """Every road user keeps its acceleration until it stops."""
 
-    articulation: Articulation = Articulation()
+    _ACCELERATE = True
 
-    def predict(self, snap: TrafficSnapshot, table: LaneTable, *, horizon: float, dt: float,
-                subject: SubjectPath | None = None) -> PredictedTraffic:  # fmt: skip
-        """See :class:`Predictor`."""
-        paths = predict(snap, table, horizon=horizon, dt=dt,
-                        model=PredictionModel.CONSTANT_ACCELERATION)  # fmt: skip
-        return _forecast(paths, snap, table, self.articulation)
+
+def overall_lengths(shapes: tuple[VehicleShape, ...]) -> FloatArray:
+    """Overall length of each road user of ``shapes`` [m] (``TrafficSnapshot.lengths``),
+    looked up by the identity of the shape objects (a snapshot's shapes change rarely)."""
+    key = tuple(map(id, shapes))
+    hit = _LENGTHS_BY_ID.get(key)
+    if hit is not None and hit[0] is shapes:
+        return hit[1]
+    lengths = np.array([sh.length for sh in shapes])
+    lengths.flags.writeable = False
+    if len(_LENGTHS_BY_ID) > 256:
+        _LENGTHS_BY_ID.clear()
+    _LENGTHS_BY_ID[key] = (shapes, lengths)
+    return lengths
+
+
+_LENGTHS_BY_ID: dict[tuple[int, ...], tuple[object, FloatArray]] = {}
 
 
 @dataclass(frozen=True, slots=True, kw_only=True)

@@ -24,6 +24,7 @@ from roadtrain.traffic.prediction import (
     Predictor,
     SubjectPath,
 )
+from roadtrain.traffic.predictors import overall_lengths
 from roadtrain.tsp.kernels import heading_trig, stretch_boxes, stretch_boxes_cs
 
 __all__ = ["UserForecast", "forecast_users", "conditioned_forecast"]
@@ -95,7 +96,7 @@ def forecast_users(
         stretch_boxes_cs(boxes, speed, time_gap * np.ones(owner.size), cs, sn, out,
                          np.empty(boxes.shape[:2]))  # fmt: skip
         boxes = out
-    rear = snap.s - snap.lengths
+    rear = snap.s - overall_lengths(snap.shapes)
     ahead = np.flatnonzero(rear > subject_front - 1.0)
     ahead = ahead[np.argsort(rear[ahead])][:MAX_LEADS]
     const_acc = isinstance(model, ConstantAccelerationPredictor)
