@@ -15,6 +15,7 @@ brake is chosen, and the choice is flagged ``violating`` when even it breaks a c
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 
 import numpy as np
@@ -61,7 +62,8 @@ def choose(
 ) -> Choice:
     """Choose among ``candidates`` (arrays have one entry per candidate)."""
     w = weights
-    names = [c.manoeuvre for c in candidates]
+    names = tuple(c.manoeuvre for c in candidates)
+    lane_changes, rights = _flags(names)
     feasible = np.array([c.feasible for c in candidates]) & ~violated & ~infeasible
     lost = np.maximum(desired_distance - progress, 0.0) / max(desired_distance, 1e-9)
     gap = np.where(np.isfinite(min_gap), np.maximum(min_gap, 0.0), 1e9)
@@ -69,18 +71,35 @@ def choose(
         w.progress * lost
         + w.comfort * (peak_lateral / lateral_limit + rms_jerk)
         + w.margin / (1.0 + gap / 5.0)
-        + w.lane_change
-        * np.array([m.is_lane_change or m is Manoeuvre.ABORT for m in names], dtype=float)
-        - w.keep_right
-        * (ends_rightmost & np.array([m is Manoeuvre.LANE_CHANGE_RIGHT for m in names]))
+        + w.lane_change * lane_changes
+        - w.keep_right * (ends_rightmost & rights)
     )
     same = _CONTINUING.get(previous, previous) if previous is not None else None
-    cost -= w.hysteresis * np.array([m is same for m in names], dtype=float)
+    cost -= w.hysteresis * _is(names, same)
     if requested is not None:
-        cost -= w.requested * np.array([m is requested for m in names], dtype=float)
+        cost -= w.requested * _is(names, requested)
     costs = np.asarray(cost, dtype=float)
     if feasible.any():
         index = int(np.argmin(np.where(feasible, costs, np.inf)))
         return Choice(index, costs, feasible, fallback=False, violating=False)
     brake = names.index(Manoeuvre.EMERGENCY_BRAKE)
     return Choice(brake, costs, feasible, fallback=True, violating=bool(violated[brake]))
+
+
+@functools.lru_cache(maxsize=256)
+def _flags(names: tuple[Manoeuvre, ...]) -> tuple[NDArray[np.float64], NDArray[np.bool_]]:
+    """Per candidate: 1.0 where it starts or aborts a lane change, and whether it changes
+    right (read-only arrays, built once per set of manoeuvres)."""
+    lane_changes = np.array([m.is_lane_change or m is Manoeuvre.ABORT for m in names], float)
+    rights = np.array([m is Manoeuvre.LANE_CHANGE_RIGHT for m in names])
+    lane_changes.flags.writeable = False
+    rights.flags.writeable = False
+    return lane_changes, rights
+
+
+@functools.lru_cache(maxsize=1024)
+def _is(names: tuple[Manoeuvre, ...], which: Manoeuvre | None) -> NDArray[np.float64]:
+    """1.0 where the candidate's manoeuvre is ``which`` (read-only, built once per pair)."""
+    out = np.array([m is which for m in names], dtype=float)
+    out.flags.writeable = False
+    return out

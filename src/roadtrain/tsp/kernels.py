@@ -131,10 +131,11 @@ def road_margins_parallel(  # type: ignore[no-untyped-def]
     """:func:`road_margins` with the candidates on numba's threads (the same numbers)."""
     trig = np.empty((2,) + poses.shape[:3])
     first, ax_off, ax_half = _axles_by_unit(box_geo, axle_geo)
+    start = _start_indices(params, poses, box_geo)
     for c in numba.prange(poses.shape[0]):
         _road_margins_of(
-            c, params, poses, box_geo, first, ax_off, ax_half, target_final, boxes, trig, road,
-            corridor,
+            c, params, poses, box_geo, first, ax_off, ax_half, target_final, start, boxes, trig,
+            road, corridor,
         )  # fmt: skip
 
 
@@ -145,10 +146,11 @@ def road_margins_trig(  # type: ignore[no-untyped-def]
     """:func:`road_margins`, and ``trig (2, C, T, U)`` filled with the cos and sin of every
     unit box's heading (for the gap kernel, which then computes no heading again)."""
     first, ax_off, ax_half = _axles_by_unit(box_geo, axle_geo)
+    start = _start_indices(params, poses, box_geo)
     for c in range(poses.shape[0]):
         _road_margins_of(
-            c, params, poses, box_geo, first, ax_off, ax_half, target_final, boxes, trig, road,
-            corridor,
+            c, params, poses, box_geo, first, ax_off, ax_half, target_final, start, boxes, trig,
+            road, corridor,
         )  # fmt: skip
 
 
@@ -158,11 +160,30 @@ def road_margins_trig_parallel(  # type: ignore[no-untyped-def]
 ):
     """:func:`road_margins_trig` with the candidates on numba's threads (the same numbers)."""
     first, ax_off, ax_half = _axles_by_unit(box_geo, axle_geo)
+    start = _start_indices(params, poses, box_geo)
     for c in numba.prange(poses.shape[0]):
         _road_margins_of(
-            c, params, poses, box_geo, first, ax_off, ax_half, target_final, boxes, trig, road,
-            corridor,
+            c, params, poses, box_geo, first, ax_off, ax_half, target_final, start, boxes, trig,
+            road, corridor,
         )  # fmt: skip
+
+
+@njit
+def _start_indices(params, poses, box_geo):  # type: ignore[no-untyped-def]
+    """Per unit ``[nearest sample, x, y]`` of the first candidate's box centre at step 0 (the
+    candidates start from one state, so the whole-road search is done once per unit)."""
+    n_u = poses.shape[2]
+    out = np.full((n_u, 3), math.nan)
+    if poses.shape[0] == 0 or poses.shape[1] == 0:
+        return out
+    for u in range(n_u):
+        psi = poses[0, 0, u, 2]
+        cx = poses[0, 0, u, 0] + box_geo[u, 0] * math.cos(psi)
+        cy = poses[0, 0, u, 1] + box_geo[u, 0] * math.sin(psi)
+        out[u, 0] = _global_index(params, cx, cy)
+        out[u, 1] = cx
+        out[u, 2] = cy
+    return out
 
 
 @njit
@@ -228,9 +249,11 @@ def _axles_by_unit(box_geo, axle_geo):  # type: ignore[no-untyped-def]
 
 @njit
 def _road_margins_of(  # type: ignore[no-untyped-def]
-    c, params, poses, box_geo, first, ax_off, ax_half, target_final, boxes, trig, road, corridor
-):
-    """:func:`road_margins_trig` of candidate ``c``."""
+    c, params, poses, box_geo, first, ax_off, ax_half, target_final, start, boxes, trig, road,
+    corridor,
+):  # fmt: skip
+    """:func:`road_margins_trig` of candidate ``c``; ``start (U, 3)`` from
+    :func:`_start_indices`."""
     n_t, n_u = poses.shape[1], poses.shape[2]
     nl = int(params[P_NL])
     guess = np.zeros(n_u, dtype=np.int64)

@@ -501,9 +501,10 @@ class TrafficSituationPredictor:
         )
         toc = _time.perf_counter()
         # back to the loop's frame: absolute clock, full-road sample index
-        for i in range(n):
-            next_states[i] = rebase_state(next_states[i], now)
-            next_states[i, K.S_IDX] += offset
+        # (rebase_state of every row at once: the same additions)
+        next_states[:, K.S_TLAST] += now
+        next_states[:, K.S_BUF : K.S_BUF + K.NBUF] += now
+        next_states[:, K.S_IDX] += offset
         return CycleResult(
             times=cfg.dt * np.arange(n_t, dtype=np.float64),
             candidates=cands,
