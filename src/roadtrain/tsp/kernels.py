@@ -25,8 +25,6 @@ from roadtrain.driver.kernel import (
     P_NL,
     P_ROAD,
     P_S0,
-    _col,
-    _dist2,
     _global_index,
     _interp,
     _lane_centre,
@@ -190,24 +188,32 @@ def _start_indices(params, poses, box_geo):  # type: ignore[no-untyped-def]
 def _localise_frame(params, px, py, guess):  # type: ignore[no-untyped-def]
     """:func:`~roadtrain.driver.kernel._localise` (the same arithmetic, bit for bit), also
     returning the sine and cosine of the road heading at the station it finds: ``(s, d,
-    index, sin h_r, cos h_r)``."""
+    index, sin h_r, cos h_r)``. The road block's columns are addressed once (``bx``, ``by``:
+    where the x and y columns start), not per sample read."""
     n = int(params[P_N])
+    bx = int(params[P_ROAD]) + C_X * n
+    by = int(params[P_ROAD]) + C_Y * n
     i = min(max(guess, 0), n - 1)
-    best = _dist2(params, i, px, py)
-    while i + 1 < n and _dist2(params, i + 1, px, py) < best:
+    best = (params[bx + i] - px) ** 2 + (params[by + i] - py) ** 2
+    while i + 1 < n:
+        nxt = (params[bx + i + 1] - px) ** 2 + (params[by + i + 1] - py) ** 2
+        if not nxt < best:
+            break
         i += 1
-        best = _dist2(params, i, px, py)
-    while i > 0 and _dist2(params, i - 1, px, py) < best:
+        best = nxt
+    while i > 0:
+        prv = (params[bx + i - 1] - px) ** 2 + (params[by + i - 1] - py) ** 2
+        if not prv < best:
+            break
         i -= 1
-        best = _dist2(params, i, px, py)
+        best = prv
     s_best = params[P_S0] + i * params[P_DS]
     d_best = math.inf
     for j in (i - 1, i):
         if j < 0 or j + 1 >= n:
             continue
-        ax, ay = _col(params, C_X, j), _col(params, C_Y, j)
-        bx, by = _col(params, C_X, j + 1), _col(params, C_Y, j + 1)
-        ex, ey = bx - ax, by - ay
+        ax, ay = params[bx + j], params[by + j]
+        ex, ey = params[bx + j + 1] - ax, params[by + j + 1] - ay
         ll = ex * ex + ey * ey
         w = ((px - ax) * ex + (py - ay) * ey) / ll
         w = min(max(w, 0.0), 1.0)
