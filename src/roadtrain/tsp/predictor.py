@@ -51,6 +51,8 @@ __all__ = ["TrafficSituationPredictor", "CycleResult", "Situation", "vehicle_geo
 
 FloatArray = NDArray[np.float64]
 STAGES = ("candidates", "constraints", "choice")
+#: the summary's keys of each constraint: least margin, first violating step
+_SUMMARY_KEYS = tuple((f"margin_{name}", f"first_violation_{name}") for name in CONSTRAINTS)
 
 
 def vehicle_geometry(combination: Any) -> tuple[FloatArray, FloatArray]:
@@ -110,23 +112,27 @@ class CycleResult:
 
     def summary(self) -> list[dict[str, Any]]:
         """One record per candidate: manoeuvre, feasibility, cost, chosen, least margins."""
-        low = self.margins.minimum()
-        first = self.margins.first_violation()
+        low = self.margins.minimum().tolist()
+        first = self.margins.first_violation().tolist()
         gaps = self.margins.unit_gaps
+        # what a checker that sees only the tractor's box would have found, and every unit
+        tractor = np.min(gaps[:, :, 0], axis=1).tolist()
+        any_unit = np.min(gaps, axis=(1, 2)).tolist()
+        feasible = self.choice.feasible.tolist()
+        costs = self.choice.costs.tolist()
         out = []
         for i, c in enumerate(self.candidates):
             rec: dict[str, Any] = {
                 "candidate": c.manoeuvre.value,
-                "feasible": bool(self.choice.feasible[i]),
-                "cost": float(self.choice.costs[i]),
+                "feasible": bool(feasible[i]),
+                "cost": float(costs[i]),
                 "chosen": i == self.choice.index,
             }
-            for k, name in enumerate(CONSTRAINTS):
-                rec[f"margin_{name}"] = float(low[i, k])
-                rec[f"first_violation_{name}"] = int(first[i, k])
-            # what a checker that sees only the tractor's box would have found
-            rec["min_gap_tractor"] = float(np.min(gaps[i, :, 0]))
-            rec["min_gap_any_unit"] = float(np.min(gaps[i]))
+            for k, (margin, violation) in enumerate(_SUMMARY_KEYS):
+                rec[margin] = float(low[i][k])
+                rec[violation] = int(first[i][k])
+            rec["min_gap_tractor"] = float(tractor[i])
+            rec["min_gap_any_unit"] = float(any_unit[i])
             out.append(rec)
         return out
 

@@ -45,7 +45,22 @@ def record() -> dict[str, object]:
     return out
 
 
+def dump(ref: dict[str, object]) -> str:
+    """The reference as JSON text, one log row per line."""
+    lines = ["{", f' "seeds": {json.dumps(ref["seeds"])},',
+             f' "duration": {json.dumps(ref["duration"])},', ' "runs": {']  # fmt: skip
+    runs = list(ref["runs"].items())  # type: ignore[attr-defined]
+    for k, (seed, entry) in enumerate(runs):
+        lines += [f"  {json.dumps(seed)}: {{", f'   "chosen": {json.dumps(entry["chosen"])},',
+                  '   "log": [']  # fmt: skip
+        rows = entry["log"]
+        lines += ["    " + json.dumps(row) + ("," if j < len(rows) - 1 else "")
+                  for j, row in enumerate(rows)]  # fmt: skip
+        lines += ["   ]", "  }" + ("," if k < len(runs) - 1 else "")]
+    return "\n".join(lines + [" }", "}"]) + "\n"
+
+
 if __name__ == "__main__":
     path = pathlib.Path(__file__).with_name("cycle_regression_v2.json")
-    path.write_text(json.dumps(record(), indent=1) + "\n")
+    path.write_text(dump(record()))
     print(f"wrote {path}")
