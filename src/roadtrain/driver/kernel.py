@@ -106,13 +106,13 @@ V_HOLD = 0.01
 _STEER_SPEED = 2.0  # [m/s] the integral term rests below this (ACT-R: no steering < 10 m/s)
 
 
-@njit
+@njit(error_model="numpy")
 def _col(params, col, i):  # type: ignore[no-untyped-def]
     n = int(params[P_N])
     return params[int(params[P_ROAD]) + col * n + i]
 
 
-@njit
+@njit(error_model="numpy")
 def _next_curved(params, i):  # type: ignore[no-untyped-def]
     """Index of the first sample ``>= i`` with nonzero curvature (``n``: none)."""
     n = int(params[P_N])
@@ -121,7 +121,7 @@ def _next_curved(params, i):  # type: ignore[no-untyped-def]
     return int(_col(params, C_LANES + 2 * int(params[P_NL]), max(i, 0)))
 
 
-@njit
+@njit(error_model="numpy")
 def _straight_between(params, s_lo, s_hi):  # type: ignore[no-untyped-def]
     """Whether every sample the curvature interpolation reads on ``[s_lo, s_hi]`` is zero."""
     n = int(params[P_N])
@@ -132,7 +132,7 @@ def _straight_between(params, s_lo, s_hi):  # type: ignore[no-untyped-def]
     return _next_curved(params, i_lo) > i_hi
 
 
-@njit
+@njit(error_model="numpy")
 def _interp(params, col, s):  # type: ignore[no-untyped-def]
     """Column ``col`` of the road block at station ``s`` (linear, clamped to the ends)."""
     n = int(params[P_N])
@@ -146,7 +146,7 @@ def _interp(params, col, s):  # type: ignore[no-untyped-def]
     return (1.0 - w) * _col(params, col, i) + w * _col(params, col, i + 1)
 
 
-@njit
+@njit(error_model="numpy")
 def _locate(params, s):  # type: ignore[no-untyped-def]
     """Sample ``i`` and weight ``w`` of station ``s`` for :func:`_interp_at` (``i = -1``: before
     the first sample, ``i = n - 1``: at or after the last), located once for several columns."""
@@ -160,7 +160,7 @@ def _locate(params, s):  # type: ignore[no-untyped-def]
     return i, u - i
 
 
-@njit
+@njit(error_model="numpy")
 def _interp_at(params, col, i, w):  # type: ignore[no-untyped-def]
     """:func:`_interp` of column ``col`` at the sample and weight from :func:`_locate` (the
     same arithmetic, bit for bit)."""
@@ -171,7 +171,7 @@ def _interp_at(params, col, i, w):  # type: ignore[no-untyped-def]
     return (1.0 - w) * _col(params, col, i) + w * _col(params, col, i + 1)
 
 
-@njit
+@njit(inline="always", error_model="numpy")
 def _point(params, s, d):  # type: ignore[no-untyped-def]
     """Earth-fixed point at station ``s``, left offset ``d`` of the reference line."""
     i, w = _locate(params, s)
@@ -181,12 +181,12 @@ def _point(params, s, d):  # type: ignore[no-untyped-def]
     return x - d * math.sin(h), y + d * math.cos(h)
 
 
-@njit
+@njit(error_model="numpy")
 def _dist2(params, k, px, py):  # type: ignore[no-untyped-def]
     return (_col(params, C_X, k) - px) ** 2 + (_col(params, C_Y, k) - py) ** 2
 
 
-@njit
+@njit(error_model="numpy")
 def _localise(params, px, py, guess):  # type: ignore[no-untyped-def]
     """Station, left offset and nearest sample index of ``(px, py)``; local search from guess."""
     n = int(params[P_N])
@@ -223,7 +223,7 @@ def _localise(params, px, py, guess):  # type: ignore[no-untyped-def]
     return s_best, d, i
 
 
-@njit
+@njit(error_model="numpy")
 def _global_index(params, px, py):  # type: ignore[no-untyped-def]
     n = int(params[P_N])
     best = math.inf
@@ -236,7 +236,7 @@ def _global_index(params, px, py):  # type: ignore[no-untyped-def]
     return k
 
 
-@njit
+@njit(error_model="numpy")
 def _shape(tau):  # type: ignore[no-untyped-def]
     """Minimum-jerk transition 0 -> 1 over ``tau`` in [0, 1]."""
     if tau <= 0.0:
@@ -246,17 +246,17 @@ def _shape(tau):  # type: ignore[no-untyped-def]
     return tau * tau * tau * (10.0 + tau * (-15.0 + 6.0 * tau))
 
 
-@njit
+@njit(error_model="numpy")
 def _lane_centre(params, lane, s):  # type: ignore[no-untyped-def]
     return _interp(params, C_LANES + lane, s)
 
 
-@njit
+@njit(error_model="numpy")
 def _lane_width(params, lane, s):  # type: ignore[no-untyped-def]
     return _interp(params, C_LANES + int(params[P_NL]) + lane, s)
 
 
-@njit
+@njit(inline="always", error_model="numpy")
 def _lane_offset(params, state, s):  # type: ignore[no-untyped-def]
     """The driver's lane reference offset at station ``s`` (without off-tracking shift)."""
     target = int(state[S_TARGET])
@@ -268,33 +268,34 @@ def _lane_offset(params, state, s):  # type: ignore[no-untyped-def]
     return _lane_centre(params, target, s) + state[S_DELTA0] * (1.0 - w)
 
 
-@njit
+@njit(inline="always", error_model="numpy")
 def _reference(params, state, s):  # type: ignore[no-untyped-def]
     """Reference offset: the lane reference moved against the steady-state off-tracking
     ``kappa (c0 - v^2 c2)`` of the last axle (the driver centres the swept path)."""
     v = state[S_V]
     shift = params[P_OT] - v * v * params[P_OT2]
-    if shift == 0.0:
-        return _lane_offset(params, state, s)
-    # off-tracking builds up over the combination's length: curvature averaged behind s
+    out = _lane_offset(params, state, s)
+    # off-tracking builds up over the combination's length: curvature averaged behind s (on
+    # straight road the average is exactly 0 and is not formed)
     window = params[P_LENGTH]
-    if _straight_between(params, s - window, s):
-        return _lane_offset(params, state, s)  # the average below is exactly 0
-    n_avg = max(int(window / params[P_DS]), 1)
-    acc = 0.0
-    for j in range(n_avg + 1):
-        acc += _interp(params, C_K, s - window * j / n_avg)
-    return _lane_offset(params, state, s) - shift * acc / (n_avg + 1)
+    if shift != 0.0 and not _straight_between(params, s - window, s):
+        n_avg = max(int(window / params[P_DS]), 1)
+        acc = 0.0
+        for j in range(n_avg + 1):
+            acc += _interp(params, C_K, s - window * j / n_avg)
+        out = out - shift * acc / (n_avg + 1)
+    params, state = params, state  # one exit, arrays alive to it: no reference counting
+    return out
 
 
-@njit
+@njit(error_model="numpy")
 def _bearing(ex, ey, c, sn, px, py):  # type: ignore[no-untyped-def]
     dx = px - ex
     dy = py - ey
     return math.atan2(-sn * dx + c * dy, c * dx + sn * dy)
 
 
-@njit
+@njit(error_model="numpy")
 def _far_angle(params, state, s_eye, ex, ey, c, sn, v):  # type: ignore[no-untyped-def]
     """Visual angle of the far point (preview point, or tangent point if asked and in view)."""
     near = params[P_NEAR]
@@ -302,6 +303,7 @@ def _far_angle(params, state, s_eye, ex, ey, c, sn, v):  # type: ignore[no-untyp
     s_far = s_eye + dist
     px, py = _point(params, s_far, _reference(params, state, s_far))
     theta = _bearing(ex, ey, c, sn, px, py)
+    s_out = s_far
     if params[P_FARMODE] > 0.5:
         kappa = _interp(params, C_K, s_far)
         if abs(kappa) > 1e-4:
@@ -317,13 +319,16 @@ def _far_angle(params, state, s_eye, ex, ey, c, sn, v):  # type: ignore[no-untyp
                 b = side * _bearing(ex, ey, c, sn, qx, qy)
                 if b > prev:
                     # the inner-edge bearing turned: the previous sample is the tangent point
-                    return side * prev, s - ds
+                    theta = side * prev
+                    s_out = s - ds
+                    break
                 prev = b
                 s += ds
-    return theta, s_far
+    params, state = params, state  # one exit (see _reference)
+    return theta, s_out
 
 
-@njit
+@njit(error_model="numpy")
 def _lead(params, t, j):  # type: ignore[no-untyped-def]
     """Station of lead object ``j``'s rear [m], its speed [m/s] and acceleration at ``t``."""
     row = P_LEADS + LEAD_SIZE * j
@@ -336,7 +341,7 @@ def _lead(params, t, j):  # type: ignore[no-untyped-def]
     return s0 + v0 * t + 0.5 * a * t * t, v0 + a * t, a
 
 
-@njit
+@njit(error_model="numpy")
 def _switch(params, state, mode, s_near, v):  # type: ignore[no-untyped-def]
     """Apply mode ``mode``: move the lane targets and restart the reference shaping."""
     n_lanes = int(params[P_NL])
@@ -361,9 +366,10 @@ def _switch(params, state, mode, s_near, v):  # type: ignore[no-untyped-def]
         state[S_DELTA0] = old - _lane_centre(params, new, s_near)
         state[S_SSW] = s_near
         state[S_LSH] = max(v, 1.0) * time_shape
+    params, state = params, state  # arrays alive to the end (see _reference)
 
 
-@njit
+@njit(error_model="numpy")
 def _delayed(state, t, delay):  # type: ignore[no-untyped-def]
     """Visual angles ``delay`` seconds ago from the ring buffer (linear interpolation)."""
     count = int(state[S_COUNT])
@@ -386,7 +392,7 @@ def _delayed(state, t, delay):  # type: ignore[no-untyped-def]
     return state[S_BUF + NBUF + k], state[S_BUF + 2 * NBUF + k]
 
 
-@njit
+@njit(error_model="numpy")
 def _push(state, t, thn, thf):  # type: ignore[no-untyped-def]
     head = (int(state[S_HEAD]) + 1) % NBUF
     state[S_HEAD] = head
@@ -396,7 +402,7 @@ def _push(state, t, thn, thf):  # type: ignore[no-untyped-def]
     state[S_BUF + 2 * NBUF + head] = thf
 
 
-@njit
+@njit(error_model="numpy")
 def _nearest_lane(params, s, d):  # type: ignore[no-untyped-def]
     best = math.inf
     lane = 0
@@ -409,12 +415,21 @@ def _nearest_lane(params, s, d):  # type: ignore[no-untyped-def]
     return lane
 
 
-@njit
+@njit(error_model="numpy")
 def _acceleration_demand(params, state, t, s_front, v, lane_now):  # type: ignore[no-untyped-def]
     """Desired acceleration [m/s^2] and the jerk limit that applies [m/s^3]."""
-    mode = int(state[S_MODE])
-    if mode == M_EMERGENCY:
-        return -params[P_DEM], params[P_JEM]
+    if int(state[S_MODE]) == M_EMERGENCY:
+        a_des, jerk = -params[P_DEM], params[P_JEM]
+    else:
+        a_des, jerk = _following_demand(params, state, t, s_front, v, lane_now)
+    params, state = params, state  # one exit (see _reference)
+    return a_des, jerk
+
+
+@njit(error_model="numpy")
+def _following_demand(params, state, t, s_front, v, lane_now):  # type: ignore[no-untyped-def]
+    """:func:`_acceleration_demand` outside the emergency brake: curve speed, following and
+    tau-dot braking."""
     # curve speed with anticipatory, comfortable deceleration (sqrt profile ahead of curves)
     alat = params[P_ALAT]
     adec = params[P_ADEC]
@@ -486,10 +501,11 @@ def _acceleration_demand(params, state, t, s_front, v, lane_now):  # type: ignor
         elif closing <= 0.0 and v_lead >= 0.5:
             state[S_TAU] = 0.0
     a_des = max(a_des, -params[P_DMAX])
+    params, state = params, state  # one exit (see _reference)
     return a_des, jerk
 
 
-@njit
+@njit(error_model="numpy")
 def driver_update(t, x, params, state):  # type: ignore[no-untyped-def]
     """Advance the driver by one output step (see the module docstring)."""
     nq = int(params[P_NQ])
@@ -561,9 +577,10 @@ def driver_update(t, x, params, state):  # type: ignore[no-untyped-def]
         if abs(x[j]) >= V_HOLD:
             still = False
     state[S_HOLD] = 1.0 if still else 0.0
+    x, params, state = x, params, state  # arrays alive to the end (see _reference)
 
 
-@njit
+@njit(error_model="numpy")
 def driver_hold(t, x, params, state):  # type: ignore[no-untyped-def]
     """Whether the brakes hold the combination at rest this step (the kernel's standstill lock,
     :func:`roadtrain.sim.kernel.kernel_for`): set by :func:`driver_update` when the driver
@@ -574,7 +591,7 @@ def driver_hold(t, x, params, state):  # type: ignore[no-untyped-def]
     return state[S_HOLD] > 0.5
 
 
-@njit
+@njit(error_model="numpy")
 def driver_output(t, x, params, state, u):  # type: ignore[no-untyped-def]
     """Write steering, axle forces and road grade into ``u`` (reads ``state`` only)."""
     nq = int(params[P_NQ])
@@ -602,7 +619,7 @@ def driver_output(t, x, params, state, u):  # type: ignore[no-untyped-def]
     u[int(params[P_GRADE_IN])] = grade
 
 
-@njit
+@njit(error_model="numpy")
 def lead_position(params, t, j=0):  # type: ignore[no-untyped-def]
     """Station of lead object ``j``'s rear [m] and its speed [m/s] at ``t`` (for results)."""
     s, v, _ = _lead(params, t, j)

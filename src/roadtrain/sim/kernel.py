@@ -52,8 +52,8 @@ __all__ = ["Integrator", "Kernel", "kernel_for", "STATUS_OK", "STATUS_DIVERGED"]
 STATUS_OK = 0
 STATUS_DIVERGED = 1
 
-#: Adapter of the numba form: the generic equations compiled by numba (``out`` and ``fast``
-#: unused; the equations return a fresh ``dx``).
+#: Adapter of the numba form: the generic equations compiled by numba (``fast`` unused; the
+#: equations return a fresh ``dx``, copied into ``out``).
 _NUMBA_ADAPTER = """\
 from {dynamics_module} import {dynamics_name} as dynamics
 from {poses_module} import unit_poses
@@ -62,8 +62,10 @@ from {poses_module} import unit_poses
 @numba.njit(cache=True, inline="always")
 def rhs(x, u, unit_real, unit_int, axle_real, axle_int, tyre_params, scalars, unit_out,
         axle_out, fast, fast_q, out):
-    return dynamics(x, u, unit_real, unit_int, axle_real, axle_int, tyre_params, scalars,
-                    unit_out, axle_out)
+    dx = dynamics(x, u, unit_real, unit_int, axle_real, axle_int, tyre_params, scalars,
+                  unit_out, axle_out)
+    for j in range(out.shape[0]):
+        out[j] = dx[j]
 
 
 @numba.njit(cache=True, inline="always")
@@ -71,15 +73,17 @@ def rhs_record(x, u, unit_real, unit_int, axle_real, axle_int, tyre_params, scal
                axle_out, fast, fast_q, out, units_row, axles_row, poses_row):
     dx = dynamics(x, u, unit_real, unit_int, axle_real, axle_int, tyre_params, scalars,
                   unit_out, axle_out)
+    for j in range(out.shape[0]):
+        out[j] = dx[j]
     units_row[:] = unit_out
     axles_row[:] = axle_out
     poses_row[:] = unit_poses(x, unit_real)
-    return dx
 """
 
 #: Adapter of the compiled C form (:mod:`roadtrain.sim.fast_rhs`): ``fast`` holds the addresses
 #: of the C entry points, which write ``dx`` into the preallocated ``out`` and the recorded
-#: outputs straight into their rows (no allocation, no copies).
+#: outputs straight into their rows (no allocation, no copies). Neither adapter returns an
+#: array: a returned array is a new reference, counted atomically at every stage.
 _FAST_ADAPTER = """\
 from roadtrain.sim.fast_rhs import call_compiled
 
@@ -88,14 +92,12 @@ from roadtrain.sim.fast_rhs import call_compiled
 def rhs(x, u, unit_real, unit_int, axle_real, axle_int, tyre_params, scalars, unit_out,
         axle_out, fast, fast_q, out):
     call_compiled(fast[0], x, u, fast_q, out, unit_out, axle_out, unit_out)
-    return out
 
 
 @numba.njit(cache=True, inline="always")
 def rhs_record(x, u, unit_real, unit_int, axle_real, axle_int, tyre_params, scalars, unit_out,
                axle_out, fast, fast_q, out, units_row, axles_row, poses_row):
     call_compiled(fast[1], x, u, fast_q, out, units_row, axles_row, poses_row)
-    return out
 """
 
 #: Sub-step of the classical Runge-Kutta scheme (4 evaluations of the equations).
@@ -105,24 +107,24 @@ _RK4_STAGES = """\
             if sub > 0:
                 output(ts, x, ctrl_params, ctrl_state, u)
             if sub > 0 or not recording:
-                k1 = rhs(x, u, unit_real, unit_int, axle_real, axle_int, tyre_params,
-                         scalars, unit_out, axle_out, fast, fast_q, b1)
+                rhs(x, u, unit_real, unit_int, axle_real, axle_int, tyre_params,
+                    scalars, unit_out, axle_out, fast, fast_q, b1)
             for j in range(nx):
-                stage[j] = x[j] + 0.5 * h * k1[j]
+                stage[j] = x[j] + 0.5 * h * b1[j]
             output(ts + 0.5 * h, stage, ctrl_params, ctrl_state, u)
-            k2 = rhs(stage, u, unit_real, unit_int, axle_real, axle_int, tyre_params,
-                     scalars, unit_out, axle_out, fast, fast_q, b2)
+            rhs(stage, u, unit_real, unit_int, axle_real, axle_int, tyre_params,
+                scalars, unit_out, axle_out, fast, fast_q, b2)
             for j in range(nx):
-                stage[j] = x[j] + 0.5 * h * k2[j]
-            k3 = rhs(stage, u, unit_real, unit_int, axle_real, axle_int, tyre_params,
-                     scalars, unit_out, axle_out, fast, fast_q, b3)
+                stage[j] = x[j] + 0.5 * h * b2[j]
+            rhs(stage, u, unit_real, unit_int, axle_real, axle_int, tyre_params,
+                scalars, unit_out, axle_out, fast, fast_q, b3)
             for j in range(nx):
-                stage[j] = x[j] + h * k3[j]
+                stage[j] = x[j] + h * b3[j]
             output(ts + h, stage, ctrl_params, ctrl_state, u)
-            k4 = rhs(stage, u, unit_real, unit_int, axle_real, axle_int, tyre_params,
-                     scalars, unit_out, axle_out, fast, fast_q, b4)
+            rhs(stage, u, unit_real, unit_int, axle_real, axle_int, tyre_params,
+                scalars, unit_out, axle_out, fast, fast_q, b4)
             for j in range(nx):
-                x[j] = x[j] + h / 6.0 * (k1[j] + 2.0 * k2[j] + 2.0 * k3[j] + k4[j])
+                x[j] = x[j] + h / 6.0 * (b1[j] + 2.0 * b2[j] + 2.0 * b3[j] + b4[j])
 """
 
 #: Sub-step of Heun's scheme (explicit trapezoid, second order, 2 evaluations of the
@@ -133,15 +135,15 @@ _HEUN_STAGES = """\
             if sub > 0:
                 output(ts, x, ctrl_params, ctrl_state, u)
             if sub > 0 or not recording:
-                k1 = rhs(x, u, unit_real, unit_int, axle_real, axle_int, tyre_params,
-                         scalars, unit_out, axle_out, fast, fast_q, b1)
+                rhs(x, u, unit_real, unit_int, axle_real, axle_int, tyre_params,
+                    scalars, unit_out, axle_out, fast, fast_q, b1)
             for j in range(nx):
-                stage[j] = x[j] + h * k1[j]
+                stage[j] = x[j] + h * b1[j]
             output(ts + h, stage, ctrl_params, ctrl_state, u)
-            k2 = rhs(stage, u, unit_real, unit_int, axle_real, axle_int, tyre_params,
-                     scalars, unit_out, axle_out, fast, fast_q, b2)
+            rhs(stage, u, unit_real, unit_int, axle_real, axle_int, tyre_params,
+                scalars, unit_out, axle_out, fast, fast_q, b2)
             for j in range(nx):
-                x[j] = x[j] + 0.5 * h * (k1[j] + k2[j])
+                x[j] = x[j] + 0.5 * h * (b1[j] + b2[j])
 """
 
 
@@ -207,8 +209,8 @@ def substeps(x, nq, dt, tau_per_speed, v_eps, base_substeps):
 @numba.njit(cache=True)
 def record(step, x, u, unit_real, unit_int, axle_real, axle_int, tyre_params, scalars,
            unit_out, axle_out, fast, fast_q, out, units, axles, poses):
-    # the model's outputs at (x, u); returns dx/dt there, which is the first RK stage
-    return rhs_record(x, u, unit_real, unit_int, axle_real, axle_int, tyre_params, scalars,
+    # the model's outputs at (x, u), and dx/dt there (the first RK stage) into out
+    rhs_record(x, u, unit_real, unit_int, axle_real, axle_int, tyre_params, scalars,
                       unit_out, axle_out, fast, fast_q, out, units[step], axles[step], poses[step])
 
 
@@ -237,10 +239,9 @@ def run(x0, t0, dt, n_steps, nq, base_substeps, tau_per_speed, v_eps, ctrl_param
         output(t, x, ctrl_params, ctrl_state, u)
         for j in range(n_inputs):  # element-wise: a row view would cost reference counting
             us[step, j] = u[j]
-{hold_block}        k1 = b1
-        if recording:
-            # same (x, u) as the first stage of the first sub-step: reuse its dx/dt
-            k1 = record(step, x, u, unit_real, unit_int, axle_real, axle_int, tyre_params,
+{hold_block}        if recording:
+            # same (x, u) as the first stage of the first sub-step: reuse its dx/dt (in b1)
+            record(step, x, u, unit_real, unit_int, axle_real, axle_int, tyre_params,
                         scalars, unit_out, axle_out, fast, fast_q, b1, units, axles, poses)
         n_sub = substeps(x, nq, dt, tau_per_speed, v_eps, base_substeps)
         h = dt / n_sub
