@@ -11,6 +11,7 @@ candidate's states are those of an open-loop simulation of the same driver from 
 
 from __future__ import annotations
 
+import math
 import time as _time
 from collections.abc import Sequence
 from dataclasses import dataclass, field
@@ -27,10 +28,10 @@ from roadtrain.driver import (
     lvc_driver,
 )
 from roadtrain.driver import kernel as K
-from roadtrain.driver.controller import run_rows
 from roadtrain.errors import RoadtrainValidationError
 from roadtrain.geometry import nearest_users
 from roadtrain.models.rollover import static_rollover_threshold
+from roadtrain.sim.kernel import Integrator, kernel_for
 from roadtrain.tsp.arbiter import Choice, choose
 from roadtrain.tsp.candidates import Candidate, Manoeuvre, candidate_rows, rebase_state
 from roadtrain.tsp.config import TrafficModel, TSPConfig, lateral_limit
@@ -169,6 +170,17 @@ class TrafficSituationPredictor:
         self._eye = float(self.driver._params[K.P_EYE])
         self._front = float(self.driver._params[K.P_FRONT])
         self._length = float(self.driver._params[K.P_LENGTH])
+        # the whole road's block once, column by column (RoadSamples.pack's layout): a cycle's
+        # row takes one slice of it instead of building a window and packing it (_cycle_row)
+        self._road_block = np.ascontiguousarray(
+            np.vstack([road.x, road.y, road.heading, road.curvature, road.grade,
+                       road.centre, road.width]), dtype=float,
+        )  # fmt: skip
+        n = len(road.x)
+        curved = np.append(np.flatnonzero(np.asarray(road.curvature) != 0.0), n)
+        self._next_curved = curved[np.searchsorted(curved, np.arange(n))].astype(float)
+        self._lane_rows = {lane: k for k, lane in enumerate(road.lane_ids)}
+        self._kernel: Any = None
 
     def driver_row(
         self, window: RoadSamples, lane_id: int, leads: Sequence[LeadObject]
@@ -212,13 +224,67 @@ class TrafficSituationPredictor:
 
     def window(self, state: FloatArray, speed: float) -> tuple[RoadSamples, int]:
         """The road window of this cycle and its first sample's index in the full road."""
+        start, end = self._window_span(state, speed)
+        win = self.samples.window(start, end)
+        offset = int(round((win.s0 - self.samples.s0) / self.samples.ds))
+        return win, offset
+
+    def _window_span(self, state: FloatArray, speed: float) -> tuple[float, float]:
+        """Stations [m] of the start and the end of this cycle's road window."""
         cfg = self.config
         s_eye = float(state[K.S_S])
         start = s_eye - self._eye - self._length - cfg.window_behind
         end = s_eye + max(speed, 0.0) * cfg.horizon + cfg.window_ahead
-        win = self.samples.window(start, end)
-        offset = int(round((win.s0 - self.samples.s0) / self.samples.ds))
-        return win, offset
+        return start, end
+
+    def _cycle_row(
+        self, state: FloatArray, speed: float, lane_id: int, leads: Sequence[LeadObject]
+    ) -> tuple[FloatArray, int]:
+        """``driver_row(window, lane_id, leads)`` of this cycle's :meth:`window` and the
+        window's offset, bit for bit, from one slice of the road block built once (the
+        window's samples, :meth:`RoadSamples.window`'s clamping, and its next-curved column:
+        the full road's, capped at the window's end, less the offset)."""
+        start, end = self._window_span(state, speed)
+        road = self.samples
+        if not (math.isfinite(start) and math.isfinite(end)) or lane_id not in self._lane_rows:
+            self.window(state, speed)  # the public path's clear errors
+            road.lane_index(lane_id)
+        if len(leads) > K.MAX_LEADS:
+            raise RoadtrainValidationError(
+                "leads", len(leads), f"at most {K.MAX_LEADS} lead objects"
+            )
+        n_all = self._road_block.shape[1]
+        i0 = min(max(math.floor((start - road.s0) / road.ds), 0), n_all - 3)
+        i1 = min(max(math.ceil((end - road.s0) / road.ds), i0 + 2), n_all - 1) + 1
+        n = i1 - i0
+        s0 = road.s0 + i0 * road.ds
+        n_cols = self._road_block.shape[0]
+        head_size = self._fixed.shape[0]
+        row = np.empty(head_size + (n_cols + 1) * n)
+        row[:head_size] = self._fixed
+        row[K.P_N] = n
+        row[K.P_NL] = len(road.lane_ids)
+        row[K.P_DS] = road.ds
+        row[K.P_S0] = s0
+        row[K.P_LANE0] = self._lane_rows[lane_id]
+        row[K.P_LEAD] = len(leads)
+        for j, lead in enumerate(leads):
+            at = K.P_LEADS + K.LEAD_SIZE * j
+            row[at] = lead.position
+            row[at + 1] = lead.speed
+            row[at + 2] = lead.acceleration
+            if lead.lane_id == 0:
+                row[at + 3] = -1
+            elif lead.lane_id in self._lane_rows:
+                row[at + 3] = self._lane_rows[lead.lane_id]
+            else:
+                road.lane_index(lead.lane_id)  # its clear error
+        block = row[head_size:].reshape(n_cols + 1, n)
+        block[:n_cols] = self._road_block[:, i0:i1]
+        np.minimum(self._next_curved[i0:i1], float(i1), out=block[n_cols])
+        block[n_cols] -= float(i0)
+        offset = int(round((s0 - road.s0) / road.ds))
+        return row, offset
 
     def predict(
         self,
@@ -240,24 +306,21 @@ class TrafficSituationPredictor:
     def predict_many(self, situations: Sequence[Situation]) -> list[CycleResult]:
         """:meth:`predict` for many independent situations, every candidate of every one in a
         single batch kernel call (rows zero-padded to the longest road window)."""
-        cfg = self.config
         tic = _time.perf_counter()
         prepared = [self._prepare(sit) for sit in situations]
-        width = max(p[2].shape[1] for p in prepared)
-        rows = np.zeros((sum(p[2].shape[0] for p in prepared), width))
-        r = 0
-        for p in prepared:
-            rows[r : r + p[2].shape[0], : p[2].shape[1]] = p[2]
-            r += p[2].shape[0]
-        states = np.concatenate([p[3] for p in prepared])
-        x0s = np.concatenate([p[4] for p in prepared])
-        # the whole horizon in one uninterrupted run, as an open-loop simulation would do it;
-        # the driver state after the first control cycle, which the loop carries on, is taken
-        # inside it (bit-identical to a separate run of one cycle)
-        raw = run_rows(
-            self.system, rows, x0s, states, duration=cfg.horizon, dt=cfg.dt,
-            parallel=cfg.parallel, integrator=cfg.integrator, snapshot_step=cfg.cycle_steps,
-        )  # fmt: skip
+        if len(prepared) == 1:
+            # one situation (the loop's cycle): its own fresh arrays are the batch
+            rows, states, x0s = prepared[0][2], prepared[0][3], prepared[0][4]
+        else:
+            width = max(p[2].shape[1] for p in prepared)
+            rows = np.zeros((sum(p[2].shape[0] for p in prepared), width))
+            r = 0
+            for p in prepared:
+                rows[r : r + p[2].shape[0], : p[2].shape[1]] = p[2]
+                r += p[2].shape[0]
+            states = np.concatenate([p[3] for p in prepared])
+            x0s = np.concatenate([p[4] for p in prepared])
+        raw = self._run(rows, x0s, states)
         next_all = raw["snapshot"]
         ok_all = raw["status"] == 0
         t_cand = (_time.perf_counter() - tic) / len(situations)
@@ -286,19 +349,45 @@ class TrafficSituationPredictor:
         allowed = np.minimum(cfg.time_gap, room / np.maximum(speed[0], 0.1))
         return stretch(boxes, speed, allowed)
 
+    def _run(self, rows: FloatArray, x0s: FloatArray, states: FloatArray) -> dict[str, Any]:
+        """The candidates' one kernel call (:func:`~roadtrain.driver.controller.run_rows`
+        without its argument checks: the predictor built every array itself; ``states``
+        advanced in place).
+
+        The whole horizon runs in one uninterrupted run, as an open-loop simulation would do
+        it; the driver state after the first control cycle, which the loop carries on, is taken
+        inside it (bit-identical to a separate run of one cycle)."""
+        cfg = self.config
+        if self._kernel is None:
+            forms = self.system.compiled()
+            kern = kernel_for(
+                forms.equations, K.driver_output, K.driver_update, K.driver_hold,
+                Integrator(cfg.integrator),
+            )  # fmt: skip
+            self._kernel = (kern, forms, int(round(cfg.horizon / cfg.dt)))
+        kern, forms, n_steps = self._kernel
+        result: dict[str, Any] = kern.integrate_batch(
+            x0s, float(cfg.dt), n_steps, ctrl_params=rows, ctrl_states=states, record=True,
+            t0=0.0, nq=forms.nq, tau_per_speed=forms.tau_per_speed, v_eps=forms.v_eps,
+            arrays=forms.arrays, n_inputs=forms.n_inputs, parallel=cfg.parallel,
+            snapshot_step=cfg.cycle_steps,
+        )  # fmt: skip
+        return result
+
     def _prepare(self, sit: Situation) -> tuple[Any, ...]:
         """Candidates, base row, rows, states, start states and window offset of a situation."""
         cfg = self.config
         x, driver_state, users, now = sit.x, sit.driver_state, sit.users, sit.now
         speed = float(x[self.model.nq])
-        win, offset = self.window(driver_state, speed)
-        target = win.lane_ids[int(driver_state[K.S_TARGET])]
-        base = self.driver_row(win, target, users.leads)
+        target = self.samples.lane_ids[int(driver_state[K.S_TARGET])]
+        base, offset = self._cycle_row(driver_state, speed, target, users.leads)
+        n_window = int(base[K.P_N])
         state = rebase_state(driver_state, -now)
-        state[K.S_IDX] = min(max(int(state[K.S_IDX]) - offset, 0), len(win.x) - 1)
+        state[K.S_IDX] = min(max(int(state[K.S_IDX]) - offset, 0), n_window - 1)
         cands, rows, states = candidate_rows(
-            base, state, n_lanes=len(win.lane_ids), speed=speed, slow_down=cfg.slow_down
-        )
+            base, state, n_lanes=len(self.samples.lane_ids), speed=speed,
+            slow_down=cfg.slow_down,
+        )  # fmt: skip
         x0s = np.repeat(np.asarray(x, dtype=float)[None, :], len(cands), axis=0)
         return cands, base, rows, states, x0s, offset
 

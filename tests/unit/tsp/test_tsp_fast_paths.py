@@ -72,3 +72,51 @@ def test_next_states_taken_inside_the_horizon_run_equal_a_separate_cycle_run(
             ref[i, K.S_IDX] += offset
         assert len(ref) == len(got.candidates) >= 5
         np.testing.assert_array_equal(got.next_states, ref)
+
+
+def test_cycle_row_from_the_road_block_equals_the_windowed_driver_row(a_double, highway_3):
+    """The per-cycle row sliced from the road block built once equals ``driver_row`` of the
+    cycle's :meth:`window` bit for bit: on a straight road and a curved one (the next-curved
+    column, capped at the window's end), with the window clamped at either end of the road,
+    with leads per lane and every start lane."""
+    from roadtrain.driver import RoadSamples
+    from roadtrain.driver import kernel as K
+    from roadtrain.road import county_road
+
+    curved = RoadSamples.from_road(county_road(0, length=2000.0))
+    assert np.count_nonzero(curved.curvature) > 0
+    for samples in (highway_3, curved):
+        tsp = TrafficSituationPredictor(a_double, samples)
+        state = np.zeros(K.STATE_SIZE)
+        end = samples.s0 + samples.ds * (len(samples.x) - 1)
+        for s_eye in (0.0, 3.0, 57.3, 480.25, 1200.0, end - 120.0, end - 1.0, end + 50.0):
+            state[K.S_S] = s_eye
+            for speed in (0.0, 13.4, 27.0):
+                for lane in samples.lane_ids:
+                    leads = tuple(
+                        LeadObject(position=s_eye + 30.0 + 7.0 * k, speed=20.0 - k,
+                                   acceleration=-0.1 * k, lane_id=lid)
+                        for k, lid in enumerate((0, *samples.lane_ids))
+                    )  # fmt: skip
+                    win, offset = tsp.window(state, speed)
+                    row, got_offset = tsp._cycle_row(state, speed, lane, leads)
+                    assert got_offset == offset
+                    np.testing.assert_array_equal(row, tsp.driver_row(win, lane, leads))
+
+
+def test_cycle_row_rejects_what_the_public_path_rejects(a_double, highway_3):
+    import pytest
+
+    from roadtrain.driver import kernel as K
+    from roadtrain.errors import RoadtrainValidationError
+
+    tsp = TrafficSituationPredictor(a_double, highway_3)
+    state = np.zeros(K.STATE_SIZE)
+    state[K.S_S] = 400.0
+    with pytest.raises(RoadtrainValidationError, match="lane_id"):
+        tsp._cycle_row(state, 20.0, 7, ())
+    with pytest.raises(RoadtrainValidationError, match="lane_id"):
+        tsp._cycle_row(state, 20.0, -2, (LeadObject(position=450.0, speed=10.0, lane_id=9),))
+    state[K.S_S] = np.nan
+    with pytest.raises(RoadtrainValidationError, match="s_start"):
+        tsp._cycle_row(state, 20.0, -2, ())
