@@ -426,7 +426,7 @@ def _acceleration_demand(params, state, t, s_front, v, lane_now):  # type: ignor
     return a_des, jerk
 
 
-@njit(error_model="numpy")
+@njit(inline="always", error_model="numpy")
 def _following_demand(params, state, t, s_front, v, lane_now):  # type: ignore[no-untyped-def]
     """:func:`_acceleration_demand` outside the emergency brake: curve speed, following and
     tau-dot braking."""
