@@ -347,6 +347,52 @@ def _snapshot(
     return int(step), out["snapshot"]
 
 
+def _outputs(
+    lead: tuple[int, ...],
+    n_steps: int,
+    nx: int,
+    n_inputs: int,
+    arrays: tuple[np.ndarray, ...],
+    record: bool,
+) -> dict[str, Any]:
+    """The arrays a run writes (``lead``: ``()`` for one run, ``(n_batch,)`` for a batch):
+    states and inputs at every sample and, recorded, the unit and axle outputs and the poses."""
+    n_units, n_axles = arrays[0].shape[0], arrays[2].shape[0]
+    rows = n_steps + 1 if record else 1
+    # the kernel writes every recorded row (NaN after a divergence); unrecorded: one row of 0
+    fill = np.empty if record else np.zeros
+    return {
+        "xs": np.empty((*lead, n_steps + 1, nx)),
+        "us": np.empty((*lead, n_steps + 1, n_inputs)),
+        "units": fill((*lead, rows, n_units, UNIT_OUT_SIZE)),
+        "axles": fill((*lead, rows, n_axles, AXLE_OUT_SIZE)),
+        "poses": fill((*lead, rows, n_units, 3)),
+    }
+
+
+#: The arrays a run writes, in the kernel's argument order.
+_WRITTEN = ("xs", "us", "units", "axles", "poses")
+
+
+def _leading(
+    x0: np.ndarray,
+    t0: float,
+    dt: float,
+    n_steps: int,
+    nq: int,
+    base_substeps: int,
+    tau_per_speed: float,
+    v_eps: float,
+    ctrl_params: np.ndarray,
+) -> tuple[Any, ...]:
+    """The kernel's leading arguments, typed as it was compiled for them."""
+    return (
+        np.ascontiguousarray(x0, dtype=float), float(t0), float(dt), int(n_steps), int(nq),
+        int(base_substeps), float(tau_per_speed), float(v_eps),
+        np.ascontiguousarray(ctrl_params, dtype=float),
+    )  # fmt: skip
+
+
 _NO_FAST = np.zeros(2, dtype=np.int64)
 _NO_Q = np.zeros(1)
 
@@ -421,37 +467,15 @@ class Kernel:
         after its update at output step ``k``, bit-identical to the state a run of ``k`` steps
         leaves in ``ctrl_state`` (the initial state if the run diverges before step ``k``).
         """
-        n_units, n_axles = arrays[0].shape[0], arrays[2].shape[0]
-        rows = n_steps + 1 if record else 1
-        # the kernel writes every recorded row (NaN after a divergence); unrecorded: one row of 0
-        fill = np.empty if record else np.zeros
-        out: dict[str, Any] = {
-            "xs": np.empty((n_steps + 1, x0.shape[0])),
-            "us": np.empty((n_steps + 1, n_inputs)),
-            "units": fill((rows, n_units, UNIT_OUT_SIZE)),
-            "axles": fill((rows, n_axles, AXLE_OUT_SIZE)),
-            "poses": fill((rows, n_units, 3)),
-        }
+        out = _outputs((), n_steps, int(x0.shape[0]), n_inputs, arrays, record)
         module, fast, fast_q = self._select(arrays, int(x0.shape[0]), int(n_inputs))
         status, done = module.run(
-            np.ascontiguousarray(x0, dtype=float),
-            float(t0),
-            float(dt),
-            int(n_steps),
-            int(nq),
-            int(base_substeps),
-            float(tau_per_speed),
-            float(v_eps),
-            np.ascontiguousarray(ctrl_params, dtype=float),
+            *_leading(x0, t0, dt, n_steps, nq, base_substeps, tau_per_speed, v_eps, ctrl_params),
             ctrl_state,
             *arrays,
             int(n_inputs),
             bool(record),
-            out["xs"],
-            out["us"],
-            out["units"],
-            out["axles"],
-            out["poses"],
+            *(out[k] for k in _WRITTEN),
             fast,
             fast_q,
             *_snapshot(out, ctrl_state, snapshot_step, n_steps),
@@ -483,40 +507,18 @@ class Kernel:
         gains a leading batch axis (``snapshot_step``: ``out["snapshot"]`` per member, as in
         :meth:`integrate`)."""
         n_batch, nx = x0s.shape
-        n_units, n_axles = arrays[0].shape[0], arrays[2].shape[0]
-        rows = n_steps + 1 if record else 1
-        # the kernel writes every recorded row (NaN after a divergence); unrecorded: one row of 0
-        fill = np.empty if record else np.zeros
-        out: dict[str, Any] = {
-            "xs": np.empty((n_batch, n_steps + 1, nx)),
-            "us": np.empty((n_batch, n_steps + 1, n_inputs)),
-            "units": fill((n_batch, rows, n_units, UNIT_OUT_SIZE)),
-            "axles": fill((n_batch, rows, n_axles, AXLE_OUT_SIZE)),
-            "poses": fill((n_batch, rows, n_units, 3)),
-            "status": np.zeros(n_batch, dtype=np.int64),
-            "done": np.zeros(n_batch, dtype=np.int64),
-        }
+        out = _outputs((n_batch,), n_steps, int(nx), n_inputs, arrays, record)
+        out["status"] = np.zeros(n_batch, dtype=np.int64)
+        out["done"] = np.zeros(n_batch, dtype=np.int64)
         module, fast, fast_q = self._select(arrays, int(nx), int(n_inputs))
         runner = module.run_batch if parallel else module.run_batch_serial
         runner(
-            np.ascontiguousarray(x0s, dtype=float),
-            float(t0),
-            float(dt),
-            int(n_steps),
-            int(nq),
-            int(base_substeps),
-            float(tau_per_speed),
-            float(v_eps),
-            np.ascontiguousarray(ctrl_params, dtype=float),
+            *_leading(x0s, t0, dt, n_steps, nq, base_substeps, tau_per_speed, v_eps, ctrl_params),
             np.ascontiguousarray(ctrl_states),
             *arrays,
             int(n_inputs),
             bool(record),
-            out["xs"],
-            out["us"],
-            out["units"],
-            out["axles"],
-            out["poses"],
+            *(out[k] for k in _WRITTEN),
             out["status"],
             out["done"],
             fast,

@@ -28,10 +28,10 @@ from roadtrain.driver import (
     lvc_driver,
 )
 from roadtrain.driver import kernel as K
+from roadtrain.driver.batch import _run_rows
 from roadtrain.errors import RoadtrainValidationError
 from roadtrain.geometry import nearest_users
 from roadtrain.models.rollover import static_rollover_threshold
-from roadtrain.sim.kernel import Integrator, kernel_for
 from roadtrain.tsp.arbiter import Choice, choose
 from roadtrain.tsp.candidates import Candidate, Manoeuvre, candidate_rows, rebase_state
 from roadtrain.tsp.config import TrafficModel, TSPConfig, lateral_limit
@@ -180,7 +180,6 @@ class TrafficSituationPredictor:
         curved = np.append(np.flatnonzero(np.asarray(road.curvature) != 0.0), n)
         self._next_curved = curved[np.searchsorted(curved, np.arange(n))].astype(float)
         self._lane_rows = {lane: k for k, lane in enumerate(road.lane_ids)}
-        self._kernel: Any = None
 
     def driver_row(
         self, window: RoadSamples, lane_id: int, leads: Sequence[LeadObject]
@@ -358,21 +357,11 @@ class TrafficSituationPredictor:
         it; the driver state after the first control cycle, which the loop carries on, is taken
         inside it (bit-identical to a separate run of one cycle)."""
         cfg = self.config
-        if self._kernel is None:
-            forms = self.system.compiled()
-            kern = kernel_for(
-                forms.equations, K.driver_output, K.driver_update, K.driver_hold,
-                Integrator(cfg.integrator),
-            )  # fmt: skip
-            self._kernel = (kern, forms, int(round(cfg.horizon / cfg.dt)))
-        kern, forms, n_steps = self._kernel
-        result: dict[str, Any] = kern.integrate_batch(
-            x0s, float(cfg.dt), n_steps, ctrl_params=rows, ctrl_states=states, record=True,
-            t0=0.0, nq=forms.nq, tau_per_speed=forms.tau_per_speed, v_eps=forms.v_eps,
-            arrays=forms.arrays, n_inputs=forms.n_inputs, parallel=cfg.parallel,
+        return _run_rows(
+            self.system, rows, x0s, states, n_steps=cfg.n_steps, dt=float(cfg.dt),
+            record=True, t0=0.0, parallel=cfg.parallel, integrator=cfg.integrator,
             snapshot_step=cfg.cycle_steps,
         )  # fmt: skip
-        return result
 
     def _prepare(self, sit: Situation) -> tuple[Any, ...]:
         """Candidates, base row, rows, states, start states and window offset of a situation."""
