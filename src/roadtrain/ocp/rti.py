@@ -25,12 +25,22 @@ forms have the same solution; the condensed one is solved to the active-set's pr
 sparse OSQP stops at its ADMM tolerance) and ~10x faster. HPIPM is not offered: its CasADi
 interface detects the stage structure from the variable order (``x_0, u_0, x_1, ...``), and
 this NLP orders all states before all controls.
+
+qpOASES prints its copyright banner whenever a solver's memory is made (its print level is
+applied only afterwards): :func:`c_stdout_silenced` sends the standard output (descriptor 1 and
+``sys.stdout``) to the null device around the construction and the first call, so command-line
+output stays clean.
 """
 
 from __future__ import annotations
 
+import contextlib
+import ctypes
 import enum
+import os
+import sys
 import time
+from collections.abc import Iterator
 from typing import Any
 
 import numpy as np
@@ -44,7 +54,28 @@ from roadtrain.ocp.cornering import (
     SolverStats,
 )
 
-__all__ = ["QpSolver", "RealTimeIteration"]
+__all__ = ["QpSolver", "RealTimeIteration", "c_stdout_silenced"]
+
+
+@contextlib.contextmanager
+def c_stdout_silenced() -> Iterator[None]:
+    """Discard everything written to the standard output inside the block: by C libraries on
+    file descriptor 1 and through Python's ``sys.stdout`` (CasADi's Python bindings route the
+    messages of its plugins, qpOASES' banner among them, through ``sys.stdout``)."""
+    sys.stdout.flush()
+    libc = ctypes.CDLL(None)
+    saved = os.dup(1)
+    try:
+        with open(os.devnull, "w") as null:
+            os.dup2(null.fileno(), 1)
+            try:
+                with contextlib.redirect_stdout(null):
+                    yield
+            finally:
+                libc.fflush(None)  # C stdio buffers, before descriptor 1 is restored
+                os.dup2(saved, 1)
+    finally:
+        os.close(saved)
 
 
 class QpSolver(enum.Enum):
@@ -156,12 +187,13 @@ class RealTimeIteration:
         lbg, ubg = ca.MX.sym("lbg", lay.ng), ca.MX.sym("ubg", lay.ng)
         if qp_solver is QpSolver.QPOASES:
             args, t_mat, t_vec = condensed_qp(problem, x, lbx, ubx, lbg, ubg)
-            self.qp = ca.conic(
-                "rti_qp",
-                qp_solver.value,
-                {"h": args["h"].sparsity(), "a": args["a"].sparsity()},
-                _qp_options(qp_solver),
-            )
+            with c_stdout_silenced():  # qpOASES' banner (module docstring)
+                self.qp = ca.conic(
+                    "rti_qp",
+                    qp_solver.value,
+                    {"h": args["h"].sparsity(), "a": args["a"].sparsity()},
+                    _qp_options(qp_solver),
+                )
             sol = self.qp(**args)
             step = ca.mtimes(t_mat, sol["x"]) + t_vec
         else:
@@ -174,13 +206,15 @@ class RealTimeIteration:
             )
             sol = self.qp(h=h, g=grad, a=jac, lba=lbg - g, uba=ubg - g, lbx=lbx - x, ubx=ubx - x)
             step = sol["x"]
-        self.step_function = ca.Function(
-            "rti_step",
-            [x, p, lbx, ubx, lbg, ubg],
-            [x + step, sol["cost"]],
-            ["x", "p", "lbx", "ubx", "lbg", "ubg"],
-            ["x_next", "qp_cost"],
-        )
+        with c_stdout_silenced():
+            self.step_function = ca.Function(
+                "rti_step",
+                [x, p, lbx, ubx, lbg, ubg],
+                [x + step, sol["cost"]],
+                ["x", "p", "lbx", "ubx", "lbg", "ubg"],
+                ["x_next", "qp_cost"],
+            )
+        self._first_call = True
 
     def step(
         self,
@@ -214,7 +248,13 @@ class RealTimeIteration:
                 "the condensed QP eliminates the states from a fixed initial state",
             )
         started, cpu = time.perf_counter(), time.process_time()
-        out = self.step_function(x0, p, bounds["lbx"], bounds["ubx"], bounds["lbg"], bounds["ubg"])
+        # the QP's memory (and qpOASES' banner) is made on the first call
+        quiet = c_stdout_silenced() if self._first_call else contextlib.nullcontext()
+        with quiet:
+            out = self.step_function(
+                x0, p, bounds["lbx"], bounds["ubx"], bounds["lbg"], bounds["ubg"]
+            )
+        self._first_call = False
         elapsed, cpu = time.perf_counter() - started, time.process_time() - cpu
         xv = np.asarray(out[0]).ravel()
         ok = bool(np.all(np.isfinite(xv)))

@@ -24,8 +24,34 @@ from roadtrain.ocp.mpc import (  # noqa: E402
     Plant,
     QpSolver,
 )
+from roadtrain.ocp.rti import c_stdout_silenced  # noqa: E402
 from roadtrain.parameter_sets import load_combination  # noqa: E402
 from roadtrain.road import Road, county_road  # noqa: E402
+
+
+def _qpoases_solve() -> float:
+    import casadi as ca
+
+    h, a = ca.DM([[2.0, 0.0], [0.0, 2.0]]), ca.DM([[1.0, 1.0]])
+    qp = ca.conic("q", "qpoases", {"h": h.sparsity(), "a": a.sparsity()}, {"printLevel": "none"})
+    return float(qp(h=h, a=a, g=[1.0, 1.0], lba=-1.0, uba=1.0)["cost"])
+
+
+def test_qpoases_banner_is_silenced(capfd: pytest.CaptureFixture[str]) -> None:
+    # the banner comes despite printLevel 'none'
+    unsilenced = _qpoases_solve()
+    assert "qpOASES" in capfd.readouterr().out
+    with c_stdout_silenced():
+        print("python output in the block", flush=True)
+        silenced = _qpoases_solve()
+    captured = capfd.readouterr().out
+    assert "qpOASES" not in captured
+    assert "python output in the block" not in captured
+    # min x^2 + y^2 + x + y (|x + y| <= 1): x = y = -1/2, cost -1/2 (closed form)
+    assert unsilenced == pytest.approx(-0.5, abs=1e-12)
+    assert silenced == pytest.approx(-0.5, abs=1e-12)
+    print("after the block")
+    assert "after the block" in capfd.readouterr().out
 
 
 def test_settings_check_the_options() -> None:
@@ -44,7 +70,7 @@ def _offset_speed(run: MpcRun, road: Road) -> tuple[np.ndarray, np.ndarray, np.n
 
 
 @pytest.mark.slow
-def test_rti_closed_loop_follows_the_ipopt_mpc() -> None:
+def test_rti_closed_loop_follows_the_ipopt_mpc(capfd: pytest.CaptureFixture[str]) -> None:
     model = OneTrackModel(load_combination("a_double_6x4"))
     road = county_road(1)
     drives = {}
@@ -55,6 +81,7 @@ def test_rti_closed_loop_follows_the_ipopt_mpc() -> None:
     s_i, d_i, v_i = _offset_speed(drives[MpcSolver.IPOPT][0], road)
     s_r, d_r, v_r = _offset_speed(drives[MpcSolver.RTI][0], road)
     rti_run, rti_gen = drives[MpcSolver.RTI]
+    assert "qpOASES" not in capfd.readouterr().out  # no banner from the QP solver
     assert rti_run.failures == 0
     assert np.all(rti_run.iterations[1:] == 1)  # one QP per step after the IPOPT start
     grid = np.linspace(max(s_i[0], s_r[0]), min(s_i[-1], s_r[-1]), 200)
