@@ -102,6 +102,9 @@ class MpcSettings:
     compiled: bool = True
     #: carry IPOPT's multipliers (shifted) to the next step with the primal plan
     warm_multipliers: bool = True
+    #: threads that evaluate the stage functions (1: serial; the same values bit for bit,
+    #: faster only when the machine has idle cores)
+    threads: int = 1
 
     def __post_init__(self) -> None:
         for name in ("compiled", "warm_multipliers"):
@@ -117,6 +120,8 @@ class MpcSettings:
                 raise RoadtrainValidationError(
                     name, getattr(self, name), f"must be a {kind.__name__}"
                 )
+        if isinstance(self.threads, bool) or not isinstance(self.threads, int) or self.threads < 1:
+            raise RoadtrainValidationError("threads", self.threads, "must be an integer >= 1")
         if (
             isinstance(self.substeps, bool)
             or not isinstance(self.substeps, int)
@@ -226,7 +231,13 @@ class MpcTrajectoryGenerator:
             max_iterations=200,
         )
         self.problem = CorneringProblem(
-            model, road, options, lane_id=lane_id, hessian=st.hessian, compiled=st.compiled
+            model,
+            road,
+            options,
+            lane_id=lane_id,
+            hessian=st.hessian,
+            compiled=st.compiled,
+            threads=st.threads,
         )
         self.model = model
         self.rti = (

@@ -233,6 +233,11 @@ class StageFunctions:
         self.compiled = True
 
 
+def _map(function: Any, n: int, threads: int) -> Any:
+    """``function`` mapped over ``n`` stages, serially or on ``threads`` threads."""
+    return function.map(n, "thread", threads) if threads > 1 else function.map(n)
+
+
 def _nonzeros(m: Any) -> Any:
     """The structural nonzeros of an ``SX`` matrix as a column (column-major order)."""
     import casadi as ca
@@ -255,6 +260,8 @@ class StructuredNlp:
 
     ``stage_inputs(x)`` and ``stage_parameters(p)`` are ``MX`` maps from the global vectors;
     :meth:`options` gives the ``nlpsol`` options that install the structured derivatives.
+    ``threads > 1`` evaluates the stages on that many threads (``Function.map`` with the
+    ``thread`` parallelisation: the same values, bit for bit; it pays on an idle machine only).
     """
 
     def __init__(
@@ -266,6 +273,7 @@ class StructuredNlp:
         p: Any,
         stage_q: Any,
         term_q: Any,
+        threads: int = 1,
     ) -> None:
         import casadi as ca
 
@@ -273,7 +281,7 @@ class StructuredNlp:
         st = stages
         a = ca.reshape(x[[int(i) for i in lay.stage_vars.ravel(order="F")]], st.na, n)
         b = x[[int(i) for i in lay.term_vars]]
-        ev = st.eval.map(n)
+        ev = _map(st.eval, n, threads)
         cost, gs = ev(a, stage_q)
         gt = st.term_eval(b, term_q)
         nz = st.nz
@@ -283,11 +291,12 @@ class StructuredNlp:
         # gradient: stage gradients summed into x
         grad_rows = lay.stage_vars.ravel(order="F")
         sp_grad, m_grad = scatter_matrix(grad_rows, np.zeros_like(grad_rows), lay.nx, 1)
-        _, gr = st.gradient.map(n)(a, stage_q)
-        _, jnz = st.jacobian.map(n)(a, stage_q)
+        # (the value outputs of the derivative functions, not a second pass of ``eval``)
+        cost_gr, gr = _map(st.gradient, n, threads)(a, stage_q)
+        g_jac, jnz = _map(st.jacobian, n, threads)(a, stage_q)
         grad = ca.MX(sp_grad, ca.mtimes(ca.MX(m_grad), ca.vec(gr)))
         self.grad_f = ca.Function(
-            "nlp_grad_f", [x, p], [self.f, ca.densify(grad)], ["x", "p"], ["f", "grad"]
+            "nlp_grad_f", [x, p], [ca.sum2(cost_gr), ca.densify(grad)], ["x", "p"], ["f", "grad"]
         )
         # Jacobian of the constraints: each stage's rows are its own
         r_loc, c_loc = st.jac_sparsity.get_triplet()
@@ -299,9 +308,10 @@ class StructuredNlp:
             [lay.stage_vars[c_loc, k] for k in range(n)] + [lay.term_vars[ct_loc]]
         )
         sp_jac, m_jac = scatter_matrix(rows, cols, lay.ng, lay.nx)
-        _, jtnz = st.term_jacobian(b, term_q)
+        gt_jac, jtnz = st.term_jacobian(b, term_q)
         jac_g = ca.MX(sp_jac, ca.mtimes(ca.MX(m_jac), ca.vertcat(ca.vec(jnz), jtnz)))
-        self.jac_g = ca.Function("nlp_jac_g", [x, p], [self.g, jac_g], ["x", "p"], ["g", "jac"])
+        g_of_jac = ca.vertcat(ca.vec(g_jac[:nz, :]), ca.vec(g_jac[nz:, :]), gt_jac)
+        self.jac_g = ca.Function("nlp_jac_g", [x, p], [g_of_jac, jac_g], ["x", "p"], ["g", "jac"])
         self.jac_sparsity = sp_jac
         # Hessian of the Lagrangian: upper triangle, neighbouring stages' blocks summed
         lam_f = ca.MX.sym("lam_f")
@@ -310,7 +320,7 @@ class StructuredNlp:
             lam_g[[int(i) for i in lay.stage_rows.ravel(order="F")]], nz + st.n_path, n
         )
         lam_t = lam_g[[int(i) for i in lay.term_rows]]
-        hnz = st.hessian.map(n)(a, stage_q, ca.repmat(lam_f, 1, n), lam)
+        hnz = _map(st.hessian, n, threads)(a, stage_q, ca.repmat(lam_f, 1, n), lam)
         htnz = st.term_hessian(b, term_q, lam_t)
         self.hessian_sparsity, self._m_hess = self._triu(st.hess_sparsity, st.term_hess_sparsity)
         hess = ca.MX(
@@ -326,7 +336,7 @@ class StructuredNlp:
         rows = np.concatenate([lay.stage_vars[r_loc, k] for k in range(n)] + [np.arange(lay.nx)])
         cols = np.concatenate([lay.stage_vars[c_loc, k] for k in range(n)] + [np.arange(lay.nx)])
         sp_gn, m_gn = scatter_matrix(rows, cols, lay.nx, lay.nx)
-        gn = st.gauss_newton.map(n)(a, stage_q)
+        gn = _map(st.gauss_newton, n, threads)(a, stage_q)
         values = ca.vertcat(ca.vec(gn), ca.DM.ones(lay.nx) * GN_REGULARISATION)
         #: the full symmetric Gauss-Newton Hessian of the cost (``MX`` of ``x`` and ``p``)
         self.gn_hessian = ca.MX(sp_gn, ca.mtimes(ca.MX(m_gn), values))
@@ -339,10 +349,10 @@ class StructuredNlp:
         )
         # the data of one real-time iteration from a single pass over the stages
         if st.rti is not None:
-            _, r_grad, r_g, r_jac, r_gn = st.rti.map(n)(a, stage_q)
+            _, r_grad, r_g, r_jac, r_gn = _map(st.rti, n, threads)(a, stage_q)
         else:
-            _, r_grad = st.gradient.map(n)(a, stage_q)
-            r_g, r_jac = st.jacobian.map(n)(a, stage_q)
+            _, r_grad = _map(st.gradient, n, threads)(a, stage_q)
+            r_g, r_jac = _map(st.jacobian, n, threads)(a, stage_q)
             r_gn = gn
         r_gt, r_jt = st.term_jacobian(b, term_q)
         #: ``(H_gn, grad f, g, J_g)`` as ``MX`` of ``x`` and ``p`` (:mod:`roadtrain.ocp.rti`)
