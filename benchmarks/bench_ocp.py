@@ -14,8 +14,10 @@
 2. One MPC step (horizon 6 s at 70 km/h, ``--mpc-intervals`` intervals of ``--mpc-substeps``
    RK4 steps) on county road seed 0, closed loop for ``--steps`` steps: IPOPT warm-started
    (primal and multipliers) with the SX exact Hessian, the SX and the compiled Gauss-Newton
-   Hessian, and the real-time iteration (one Gauss-Newton QP, OSQP) on SX and compiled
-   stages - median and 99th percentile, the alternatives interleaved (``--rounds`` rounds).
+   Hessian, and the real-time iteration (one Gauss-Newton QP, condensed, qpOASES) on SX and
+   compiled stages, the compiled ones also with the stages on 2 threads (``threads=2``; pays
+   on an idle machine only) - median and 99th percentile, the alternatives interleaved
+   (``--rounds`` rounds; ``--compiled-only`` skips the SX variants).
 
 Wall and CPU (process) time are both printed: the machine is shared, CPU time is the steadier.
 
@@ -182,18 +184,22 @@ def cornering(intervals: int, substeps: int, repeats: int, exact_compiled: bool)
 
 
 MPC_VARIANTS = (
-    ("IPOPT, SX, exact Hessian", MpcSolver.IPOPT, Hessian.EXACT, False),
-    ("IPOPT, SX, Gauss-Newton", MpcSolver.IPOPT, Hessian.GAUSS_NEWTON, False),
-    ("IPOPT, compiled, Gauss-Newton", MpcSolver.IPOPT, Hessian.GAUSS_NEWTON, True),
-    ("RTI, SX", MpcSolver.RTI, Hessian.EXACT, False),
-    ("RTI, compiled", MpcSolver.RTI, Hessian.EXACT, True),
+    ("IPOPT, SX, exact Hessian", MpcSolver.IPOPT, Hessian.EXACT, False, 1),
+    ("IPOPT, SX, Gauss-Newton", MpcSolver.IPOPT, Hessian.GAUSS_NEWTON, False, 1),
+    ("IPOPT, compiled, Gauss-Newton", MpcSolver.IPOPT, Hessian.GAUSS_NEWTON, True, 1),
+    ("IPOPT, compiled, Gauss-Newton, 2 threads", MpcSolver.IPOPT, Hessian.GAUSS_NEWTON, True, 2),
+    ("RTI, SX", MpcSolver.RTI, Hessian.EXACT, False, 1),
+    ("RTI, compiled", MpcSolver.RTI, Hessian.EXACT, True, 1),
+    ("RTI, compiled, 2 threads", MpcSolver.RTI, Hessian.EXACT, True, 2),
 )
 
 
-def mpc_steps(intervals: int, substeps: int, steps: int, rounds: int) -> None:
+def mpc_steps(intervals: int, substeps: int, steps: int, rounds: int, compiled_only: bool) -> None:
     model = OneTrackModel(load_combination(MODEL))
     generators = []
-    for label, solver, hessian, comp in MPC_VARIANTS:
+    for label, solver, hessian, comp, threads in MPC_VARIANTS:
+        if compiled_only and not comp:
+            continue
         settings = MpcSettings(
             cruise_speed=19.44,
             intervals=intervals,
@@ -202,6 +208,7 @@ def mpc_steps(intervals: int, substeps: int, steps: int, rounds: int) -> None:
             solver=solver,
             hessian=hessian,
             compiled=comp,
+            threads=threads,
         )
         generators.append(
             (label, settings, MpcTrajectoryGenerator(model, county_road(0), settings))
@@ -243,6 +250,7 @@ def main() -> None:
     parser.add_argument("--mpc-substeps", type=int, default=1)
     parser.add_argument("--steps", type=int, default=12)
     parser.add_argument("--rounds", type=int, default=2)
+    parser.add_argument("--compiled-only", action="store_true", help="MPC: no SX variants")
     args = parser.parse_args()
     if not args.skip_compile:
         for substeps in sorted({args.mpc_substeps, 2}):
@@ -254,7 +262,9 @@ def main() -> None:
             intervals, substeps = (int(v) for v in grid.split("/"))
             cornering(intervals, substeps, args.repeats, args.exact_compiled)
     if not args.skip_mpc:
-        mpc_steps(args.mpc_intervals, args.mpc_substeps, args.steps, args.rounds)
+        mpc_steps(
+            args.mpc_intervals, args.mpc_substeps, args.steps, args.rounds, args.compiled_only
+        )
 
 
 if __name__ == "__main__":
