@@ -47,8 +47,10 @@ __all__ = [
     "CompiledFunction",
     "cache_directory",
     "compilation_count",
+    "configure_numba",
     "fingerprint",
     "generated_module",
+    "inline_callees",
     "njit",
     "numba_module_for",
     "source_digest",
@@ -58,6 +60,66 @@ _PACKAGE_ROOT = Path(__file__).resolve().parent
 _PRIMITIVES_MODULE = "roadtrain._numba_primitives"
 #: Version of the generated-module format (bump when the generator's output changes).
 _FORMAT = "2"
+
+
+@functools.cache
+def configure_numba() -> None:
+    """Make numba's cold compilations cheaper, with the same machine code for roadtrain's kernels.
+
+    Called before anything of this route compiles (idempotent):
+
+    * numba formats the shapes of a failed slice assignment (``a[:] = b``) into its error
+      message, which compiles numba's string formatting into the caller: about 4 s of CPU for
+      the first kernel with such an assignment, and again in every process. The message here is
+      numba's own for targets without strings ("cannot assign slice from input of different
+      size"); the check itself, and the ``ValueError``, are unchanged.
+    * the generated modules unliteral the arguments of calls between compiled functions (see
+      :func:`_one_compilation_per_type`).
+    """
+    import numba.np.arrayobj as arrayobj
+    from numba.extending import overload
+
+    if getattr(arrayobj, "raise_with_shape_context", None) is None:
+        return  # another numba: nothing to replace
+
+    def shape_mismatch(src_shapes: Any, index_shape: Any) -> None:
+        raise NotImplementedError  # typed and lowered by the overload below
+
+    @overload(shape_mismatch)
+    def _shape_mismatch(src_shapes: Any, index_shape: Any) -> Any:
+        def impl(src_shapes: Any, index_shape: Any) -> None:
+            raise ValueError("cannot assign slice from input of different size")
+
+        return impl
+
+    arrayobj.raise_with_shape_context = shape_mismatch
+
+
+def _one_compilation_per_type(dispatcher: Any) -> None:
+    """Compile a callee once per argument *type*, not once per constant argument value.
+
+    A compiled function called from another with a constant (``_col(a, 3)``) is typed with the
+    literal type ``Literal[int](3)`` and numba compiles one copy of the callee per constant
+    (twelve of one column accessor in the driver kernel). The callee is compiled for the plain
+    type instead, and still inlined and constant-folded by LLVM in the caller; a callee that
+    needs the literal (a tuple index, ``literal_unroll``) falls back to numba's own rule.
+    """
+    from numba.core import errors
+    from numba.core import types as nbtypes
+
+    original = dispatcher.get_call_template
+
+    def get_call_template(args: Any, kws: Any) -> Any:
+        plain = tuple(nbtypes.unliteral(a) for a in args)
+        plain_kws = {k: nbtypes.unliteral(v) for k, v in kws.items()}
+        if plain == tuple(args) and plain_kws == dict(kws):
+            return original(args, kws)
+        try:
+            return original(plain, plain_kws)
+        except errors.TypingError:
+            return original(args, kws)
+
+    dispatcher.get_call_template = get_call_template
 
 
 @functools.cache
@@ -132,6 +194,7 @@ def _write_atomically(path: Path, text: str) -> None:
 @functools.cache
 def generated_module(name: str, source: str) -> types.ModuleType:
     """Import ``source`` as module ``roadtrain_jit_<name>`` from the cache directory."""
+    configure_numba()
     module_name = f"roadtrain_jit_{name}"
     path = cache_directory() / f"{module_name}.py"
     _write_atomically(path, source)
@@ -140,6 +203,11 @@ def generated_module(name: str, source: str) -> types.ModuleType:
     module = importlib.util.module_from_spec(spec)
     sys.modules[module_name] = module
     spec.loader.exec_module(module)
+    from numba.core.registry import CPUDispatcher
+
+    for value in list(vars(module).values()):
+        if isinstance(value, CPUDispatcher) and value.py_func.__module__ == module_name:
+            _one_compilation_per_type(value)
     return module
 
 
@@ -196,6 +264,26 @@ def njit(
     if func is None:
         return lambda f: CompiledFunction(f, options)
     return CompiledFunction(func, options)
+
+
+_INLINE_CALLEES_MARK = "__roadtrain_inline_callees__"
+
+
+def inline_callees(func: Callable[..., Any]) -> Callable[..., Any]:
+    """Decorator (above :func:`roadtrain.backends.generic`): inline, at numba's IR level, every
+    generic function that the numba form of ``func`` calls, transitively, into that form.
+
+    The callees keep their own (not inlined) forms for every other caller, so this costs compile
+    time only where it is asked for. Used by the one-track equations for the tyre laws of the
+    numba-only path (``ROADTRAIN_FAST_RHS=0``), where numba's calls between separately compiled
+    functions cost about a fifth of a right-hand side evaluation (issue 11).
+    """
+    setattr(func, _INLINE_CALLEES_MARK, True)
+    return func
+
+
+def _inlines_callees(func: Callable[..., Any]) -> bool:
+    return getattr(func, _INLINE_CALLEES_MARK, False) is True
 
 
 def _function_source(func: Callable[..., Any]) -> str:
@@ -263,6 +351,8 @@ def source_digest(func: Any) -> str:
     if isinstance(func, CompiledFunction):
         digest.update(repr(func.options).encode())
     digest.update(f"inline={backends.is_inline(py_func)}".encode())
+    if _inlines_callees(py_func):
+        digest.update(b"inline_callees")
     primitives = set(backends.PRIMITIVE_NAMES) if backends.is_generic(py_func) else set()
     if primitives:
         digest.update(_primitives_digest().encode())
@@ -299,12 +389,14 @@ def _module_tag(func: Callable[..., Any]) -> str:
     return f"{func.__module__.replace('.', '_')}__{func.__qualname__}"
 
 
-def _module_source(func: Any) -> str:
-    """Source of the generated module of a generic function or a :class:`CompiledFunction`."""
+def _module_source(func: Any, inline: bool = False) -> str:
+    """Source of the generated module of a generic function or a :class:`CompiledFunction`
+    (``inline``: the form inlined into its callers, with its generic callees inlined too)."""
     from roadtrain import backends
 
     py_func = _py_func(func)
     generic = backends.is_generic(py_func)
+    inline_generic_callees = inline or _inlines_callees(py_func)
     primitives = set(backends.PRIMITIVE_NAMES) if generic else set()
     header = [
         f"# Generated by roadtrain.jit from {py_func.__module__}.{py_func.__qualname__}; "
@@ -325,7 +417,9 @@ def _module_source(func: Any) -> str:
         if value is func:
             continue  # direct recursion: the function's own name in its module
         if _compiled_callee(value):
-            callee = _generated_for(value)
+            callee = _generated_for(
+                value, inline_generic_callees and backends.is_generic(_py_func(value))
+            )
             header.append(f"from {callee.__name__} import {_py_func(value).__name__} as {name}")
         elif isinstance(value, types.ModuleType):
             for attribute in sorted(names & set(vars(value))):
@@ -342,16 +436,17 @@ def _module_source(func: Any) -> str:
     options = {"cache": True, **(func.options if isinstance(func, CompiledFunction) else {})}
     if generic:
         options.setdefault("error_model", "numpy")
-    if backends.is_inline(py_func):
+    if inline or backends.is_inline(py_func):
         options["inline"] = "always"
     arguments = ", ".join(f"{key}={value!r}" for key, value in options.items())
     return "\n".join(header) + f"\n\n\n@numba.njit({arguments})\n{_function_source(py_func)}\n"
 
 
 @functools.cache
-def _generated_for(func: Any) -> types.ModuleType:
+def _generated_for(func: Any, inline: bool = False) -> types.ModuleType:
     py_func = _py_func(func)
-    return generated_module(f"{_module_tag(py_func)}_{source_digest(func)}", _module_source(func))
+    tag = f"{_module_tag(py_func)}_{source_digest(func)}" + ("_inline" if inline else "")
+    return generated_module(tag, _module_source(func, inline))
 
 
 def numba_module_for(func: Callable[..., Any]) -> types.ModuleType:

@@ -22,7 +22,14 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
 
-__all__ = ["CorneringResult", "DemoSettings", "StageResult", "STAGES", "run_stage"]
+__all__ = [
+    "CorneringResult",
+    "DemoSettings",
+    "StageResult",
+    "STAGES",
+    "prepare_drive",
+    "run_stage",
+]
 
 QUICK_STANDARDS = (
     "rearward-amplification",
@@ -86,6 +93,34 @@ def _drive(settings: DemoSettings) -> tuple[Any, str]:
             combination=settings.combination, duration=40.0, n_traffic=30, seed=settings.seed
         )
     return record, ""
+
+
+def prepare_drive(settings: DemoSettings) -> float:
+    """Compile the drive's plant kernel ahead of the drive, in another process; returns the
+    CPU time it took [s].
+
+    The drive compiles its kernels in the order it first calls them, and the plant's (the
+    one-track model closed around the zero-order hold of the actuation requests,
+    :class:`roadtrain.tsp.actuation.Actuation`) comes last, after every prediction kernel. The
+    demo's second process runs this first, so the drive loads the kernel from numba's disk
+    cache (shared between processes) instead of compiling it on the critical path. One step
+    of 0.1 s of the same model and controller compiles the same kernel; nothing is kept.
+    """
+    start = time.process_time()
+    if importlib.util.find_spec("roadtrain.tsp") is None:
+        return 0.0
+    from roadtrain.models import OneTrackModel
+    from roadtrain.parameter_sets import load_combination
+    from roadtrain.sim.stepper import Stepper
+    from roadtrain.tsp.actuation import Actuation
+
+    model = OneTrackModel(load_combination(settings.combination))
+    n_axles = sum(len(unit.axles) for unit in model.combination.units)
+    plant = Stepper(
+        model, Actuation(model.n_inputs, n_axles), initial_state=model.initial_state(20.0), dt=0.1
+    )
+    plant.advance(1)
+    return time.process_time() - start
 
 
 def _pbs(settings: DemoSettings) -> tuple[Any, str]:

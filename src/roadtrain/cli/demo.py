@@ -37,9 +37,13 @@ class _Stages:
         self._claimed = False
         self.futures: dict[str, concurrent.futures.Future[Any]] = {}
         self._dispatcher: threading.Thread | None = None
+        self.prepared: concurrent.futures.Future[float] | None = None
         if pool is not None:
-            from roadtrain.campaign.demo import run_stage
+            from roadtrain.campaign.demo import prepare_drive, run_stage
 
+            # the worker first compiles the kernel the drive would compile last (the drive is
+            # the critical path of a fresh install), then runs its stage
+            self.prepared = pool.submit(prepare_drive, settings)
             self.futures[CONCURRENT_STAGE] = pool.submit(run_stage, CONCURRENT_STAGE, settings)
             self._dispatcher = threading.Thread(target=self._hand_over, daemon=True)
             self._dispatcher.start()

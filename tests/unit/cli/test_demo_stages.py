@@ -1,6 +1,7 @@
 """Where ``roadtrain demo`` runs its stages (issue 11, the main job's cold start): the PBS stage
-in a worker process, the cornering in whichever process is free first, the drive here; on one
-core, everything here in order. The stages are replaced by stand-ins that record where (which
+in a worker process, after it has compiled the drive's last kernel (``prepare_drive``), the
+cornering in whichever process is free first, the drive here; on one core, everything here in
+order (nothing prepared). The stages are replaced by stand-ins that record where (which
 thread) they ran; a thread pool stands in for the worker process."""
 
 from __future__ import annotations
@@ -24,7 +25,13 @@ def _fake_stages(monkeypatch: pytest.MonkeyPatch, seconds: dict[str, float]) -> 
         time.sleep(seconds[name])
         return StageResult(name=name, value=name, seconds=seconds[name])
 
+    def prepare_drive(settings: object) -> float:
+        assert "pbs" not in ran  # before the worker's own stage
+        ran["prepare"] = threading.current_thread().name
+        return 0.0
+
     monkeypatch.setattr(stages_module, "run_stage", run_stage)
+    monkeypatch.setattr(stages_module, "prepare_drive", prepare_drive)
     return ran
 
 
@@ -49,6 +56,7 @@ def test_cornering_runs_in_the_first_free_process(
     main = threading.current_thread().name
     assert ran["drive"] == main
     assert ran["pbs"].startswith("worker")
+    assert ran["prepare"].startswith("worker")
     assert ran["cornering"].startswith("worker") is cornering_in_worker
     assert (ran["cornering"] == main) is not cornering_in_worker
 
@@ -58,3 +66,4 @@ def test_one_core_runs_every_stage_here(monkeypatch: pytest.MonkeyPatch) -> None
     results = _run_all(None)
     assert list(results) == ["drive", "pbs", "cornering"]
     assert set(ran.values()) == {threading.current_thread().name}
+    assert "prepare" not in ran
