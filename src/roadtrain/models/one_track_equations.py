@@ -28,6 +28,7 @@ from __future__ import annotations
 from typing import Any
 
 from roadtrain.backends import cos, fabs, fmax, generic, sin, sqrt, zeros1, zeros2
+from roadtrain.jit import inline_callees
 from roadtrain.models.layout import (
     A_FZ,
     A_X,
@@ -189,6 +190,7 @@ def propagate_coupling(
     return jac
 
 
+@inline_callees  # the numba-only path's speed: see roadtrain.jit.inline_callees
 @generic
 def one_track_dynamics(
     x: Any,
