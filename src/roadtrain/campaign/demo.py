@@ -60,12 +60,14 @@ class DemoSettings:
 
 @dataclass(frozen=True, slots=True)
 class StageResult:
-    """A stage's result, its wall time and a note (why a stage was skipped)."""
+    """A stage's result, its wall time, a note (why a stage was skipped) and the CPU time of
+    its process while it ran (a fresh install's figure on a shared machine: mostly compilation)."""
 
     name: str
     value: Any
     seconds: float = field(metadata={"unit": "s"})
     note: str = ""
+    cpu_seconds: float = field(default=0.0, metadata={"unit": "s"})
 
 
 #: The TSP scenario the demo drives, and its driven time [s] (full, quick).
@@ -211,6 +213,12 @@ STAGES: dict[str, Callable[[DemoSettings], tuple[Any, str]]] = {
 
 def run_stage(name: str, settings: DemoSettings) -> StageResult:
     """Run stage ``name`` and time it."""
-    start = time.perf_counter()
+    start, cpu = time.perf_counter(), time.process_time()
     value, note = STAGES[name](settings)
-    return StageResult(name=name, value=value, seconds=time.perf_counter() - start, note=note)
+    return StageResult(
+        name=name,
+        value=value,
+        seconds=time.perf_counter() - start,
+        note=note,
+        cpu_seconds=time.process_time() - cpu,
+    )

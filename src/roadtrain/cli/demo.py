@@ -130,6 +130,7 @@ def demo_command(
         ) as bar:  # fmt: skip
             overall = bar.add_task("demo", total=len(STAGES), took="")
             done = {}
+            prepare_cpu: float | None = None
             with _concurrent_stages(settings) as stages:
                 # this process's stages first (the floating one last), then the worker's
                 order = stages.local()
@@ -140,6 +141,11 @@ def demo_command(
                     bar.update(task, completed=1, took=f"{done[name].seconds:.1f} s")
                     bar.advance(overall)
                 bar.update(overall, took=f"{time.perf_counter() - start:.1f} s")
+                prepared = stages.prepared
+                # (the worker ran it before its stage: done, unless it failed, which costs the
+                # drive only its head start)
+                if prepared is not None and prepared.done() and prepared.exception() is None:
+                    prepare_cpu = prepared.result()
             results = [done[name] for name in STAGES]
     except RoadtrainError as exc:
         console.print(f"[bold red]error:[/] {exc}")
@@ -147,6 +153,7 @@ def demo_command(
     summary: dict[str, object] = {"combination": combination, "quick": quick}
     for stage in results:
         summary[f"{stage.name}_seconds"] = round(stage.seconds, 2)
+        summary[f"{stage.name}_cpu_seconds"] = round(stage.cpu_seconds, 2)
         if stage.note:
             summary[f"{stage.name}_note"] = stage.note
         if stage.name == "drive" and stage.value is not None:
@@ -156,6 +163,8 @@ def demo_command(
         if stage.name == "pbs" and stage.value is not None:
             summary["pbs_network_level"] = stage.value.network_level
             summary["pbs_standards"] = len(stage.value)
+    if prepare_cpu is not None:
+        summary["drive_prepared_cpu_seconds"] = round(prepare_cpu, 2)
     summary["total_seconds"] = round(time.perf_counter() - start, 2)
     path = demo_report(results, summary).write(out / "report.html")
     console.print(json.dumps(summary, indent=1, default=str))
