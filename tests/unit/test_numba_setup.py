@@ -47,12 +47,16 @@ def _assign(a, b):  # type: ignore[no-untyped-def]
 def test_a_callee_with_constant_arguments_compiles_once() -> None:
     a = np.array([1.5, -2.0, 4.0])
     assert _three_columns(a) == 1.5 * 1 + -2.0 * 2 + 4.0 * 3
+    _three_columns.dispatcher.recompile()  # typed afresh (a warm disk cache skips the typing)
+    assert _three_columns(a) == 1.5 * 1 + -2.0 * 2 + 4.0 * 3
     signatures = _column.dispatcher.signatures
     assert len(signatures) == 1
     assert not any(isinstance(t, nbtypes.Literal) for t in signatures[0])
 
 
 def test_a_callee_that_needs_the_literal_still_compiles() -> None:
+    assert _picks(1.25) == 1.25 + 2
+    _picks.dispatcher.recompile()
     assert _picks(1.25) == 1.25 + 2
     assert any(isinstance(t, nbtypes.Literal) for s in _pick.dispatcher.signatures for t in s)
 
