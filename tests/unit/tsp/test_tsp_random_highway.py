@@ -42,10 +42,26 @@ V1_DIGESTS = {
     4242: "a69b53685089c288",
 }
 
+#: Digests of ``random-highway-v2`` seeds 0-9 (every event field included), taken from main at
+#: 21ca3fd before the generators shared their builders: saved campaigns run on v2 seeds too.
+V2_DIGESTS = {
+    0: "c368eafe08ed255d",
+    1: "4d66783509f2c585",
+    2: "162ab575ba792233",
+    3: "7dfa218635293388",
+    4: "3c5d342d78fe17ca",
+    5: "15de4c73d83543ee",
+    6: "ae37190c9aace1a3",
+    7: "4dc8101e4b1b127a",
+    8: "232dd4eea494870b",
+    9: "2c787872df19327f",
+}
 
-def _digest(scn):
+
+def _digest(scn, *, every_field=False):
     """Digest of what a scenario is made of: id, start, population and events (the event
-    field added with v2, ``other_side_if_missing``, left out: v1 never sets it)."""
+    field added with v2, ``other_side_if_missing``, left out unless ``every_field``: v1 never
+    sets it)."""
     tr = scn.traffic(scn.road)
     snap = tr.snapshot()
     h = hashlib.sha256()
@@ -54,7 +70,11 @@ def _digest(scn):
         h.update(np.ascontiguousarray(a, dtype=float).tobytes())
     h.update(repr(tuple(c.value for c in snap.classes)).encode())
     for ev in tr._events:
-        fields = {k: v for k, v in dataclasses.asdict(ev).items() if k != "other_side_if_missing"}
+        fields = {
+            k: v
+            for k, v in dataclasses.asdict(ev).items()
+            if every_field or k != "other_side_if_missing"
+        }
         h.update(repr((type(ev).__name__, sorted(fields.items()))).encode())
     return h.hexdigest()[:16]
 
@@ -66,6 +86,12 @@ def test_v1_seeds_replay_bit_for_bit(seed):
     assert _digest(scn) == V1_DIGESTS[seed]
     assert _digest(scenario(scn.id)) == V1_DIGESTS[seed]
     assert _digest(random_scenario("v1", seed)) == V1_DIGESTS[seed]
+
+
+@pytest.mark.parametrize("seed", sorted(V2_DIGESTS))
+def test_v2_seeds_replay_bit_for_bit(seed):
+    assert _digest(random_highway_v2(seed), every_field=True) == V2_DIGESTS[seed]
+    assert _digest(scenario(f"random-highway-v2-seed{seed}"), every_field=True) == V2_DIGESTS[seed]
 
 
 def _check_v2(seed):
