@@ -2,47 +2,23 @@
 
 from __future__ import annotations
 
+from vehicle_builders import one_axle_unit, two_axle_unit
+
 from roadtrain.tyre import FixedStiffnessLinearTyre, LinearTyre
-from roadtrain.vehicle import Axle, Combination, Coupling, CouplingKind, Unit, UnitKind
+from roadtrain.vehicle import Combination, Coupling, CouplingKind, UnitKind
 
 
 def single_axle_train(cornering_coefficient: float = 5.5) -> Combination:
     """Truck (2 single axles) + dolly (1 axle) + semitrailer (1 axle): every unit has single
     axles, so the zero-slip points are the axles themselves (no axle-group scrub)."""
     tyre = LinearTyre(cornering_coefficient=cornering_coefficient)
-    truck = Unit(
-        name="truck",
-        kind=UnitKind.RIGID_TRUCK,
-        mass=15000.0,
-        yaw_inertia=60000.0,
-        cog_x=-2.0,
-        axles=(
-            Axle(position=0.0, steered=True, tyre=tyre),
-            Axle(position=-5.0, driven=True, group=1, tyre=tyre),
-        ),
-        body_front=1.4,
-        body_rear=-7.0,
-    )
-    dolly = Unit(
-        name="dolly",
-        kind=UnitKind.DOLLY,
-        mass=2500.0,
-        yaw_inertia=3000.0,
-        cog_x=0.0,
-        axles=(Axle(position=0.0, tyre=tyre),),
-        body_front=0.6,
-        body_rear=-0.6,
-    )
-    trailer = Unit(
-        name="semitrailer",
-        kind=UnitKind.SEMITRAILER,
-        mass=20000.0,
-        yaw_inertia=250000.0,
-        cog_x=3.5,
-        axles=(Axle(position=0.0, tyre=tyre),),
-        body_front=9.0,
-        body_rear=-2.0,
-    )
+    truck = two_axle_unit("truck", UnitKind.RIGID_TRUCK, mass=15000.0, yaw_inertia=60000.0,
+                          cog_x=-2.0, wheelbase=5.0, tyre=tyre, body_front=1.4, body_rear=-7.0)
+    dolly = one_axle_unit("dolly", UnitKind.DOLLY, mass=2500.0, yaw_inertia=3000.0, cog_x=0.0,
+                          tyre=tyre, body_front=0.6, body_rear=-0.6)
+    trailer = one_axle_unit("semitrailer", UnitKind.SEMITRAILER, mass=20000.0,
+                            yaw_inertia=250000.0, cog_x=3.5, tyre=tyre, body_front=9.0,
+                            body_rear=-2.0)  # fmt: skip
     return Combination(
         name="single-axle train",
         units=(truck, dolly, trailer),
@@ -56,25 +32,15 @@ def single_axle_train(cornering_coefficient: float = 5.5) -> Combination:
 
 def rigid_truck(front_stiffness: float, rear_stiffness: float) -> Combination:
     """A two-axle rigid truck with stated axle cornering stiffnesses [N/rad]."""
-    truck = Unit(
-        name="truck",
-        kind=UnitKind.RIGID_TRUCK,
+    truck = two_axle_unit(
+        "truck",
+        UnitKind.RIGID_TRUCK,
         mass=12000.0,
         yaw_inertia=40000.0,
         cog_x=-2.2,
-        axles=(
-            Axle(
-                position=0.0,
-                steered=True,
-                tyre=FixedStiffnessLinearTyre(lateral_stiffness=front_stiffness),
-            ),
-            Axle(
-                position=-5.0,
-                driven=True,
-                group=1,
-                tyre=FixedStiffnessLinearTyre(lateral_stiffness=rear_stiffness),
-            ),
-        ),
+        wheelbase=5.0,
+        tyre=FixedStiffnessLinearTyre(lateral_stiffness=front_stiffness),
+        rear_tyre=FixedStiffnessLinearTyre(lateral_stiffness=rear_stiffness),
         body_front=1.4,
         body_rear=-7.5,
     )
@@ -84,29 +50,11 @@ def rigid_truck(front_stiffness: float, rear_stiffness: float) -> Combination:
 def tractor_semitrailer_single_axles() -> Combination:
     """Tractor (2 single axles) + semitrailer (1 axle), for tractrix checks."""
     tyre = LinearTyre()
-    tractor = Unit(
-        name="tractor",
-        kind=UnitKind.TRACTOR,
-        mass=8000.0,
-        yaw_inertia=25000.0,
-        cog_x=-1.5,
-        axles=(
-            Axle(position=0.0, steered=True, tyre=tyre),
-            Axle(position=-3.8, driven=True, group=1, tyre=tyre),
-        ),
-        body_front=1.4,
-        body_rear=-5.0,
-    )
-    trailer = Unit(
-        name="semitrailer",
-        kind=UnitKind.SEMITRAILER,
-        mass=30000.0,
-        yaw_inertia=400000.0,
-        cog_x=4.0,
-        axles=(Axle(position=0.0, tyre=tyre),),
-        body_front=9.5,
-        body_rear=-3.0,
-    )
+    tractor = two_axle_unit("tractor", UnitKind.TRACTOR, mass=8000.0, yaw_inertia=25000.0,
+                            cog_x=-1.5, wheelbase=3.8, tyre=tyre, body_front=1.4, body_rear=-5.0)
+    trailer = one_axle_unit("semitrailer", UnitKind.SEMITRAILER, mass=30000.0,
+                            yaw_inertia=400000.0, cog_x=4.0, tyre=tyre, body_front=9.5,
+                            body_rear=-3.0)  # fmt: skip
     return Combination(
         name="tractor-semitrailer, single axles",
         units=(tractor, trailer),

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from vehicle_builders import one_axle_unit, two_axle_unit
 
 from roadtrain.errors import RoadtrainValidationError
 from roadtrain.models import OneTrackModel, Resistance
@@ -17,42 +18,18 @@ DOLLY = dict(mass=2000.0, inertia=1500.0, at=-8.5)  # dolly axle/CoG/fifth wheel
 
 
 def _semitrailer() -> Unit:
-    return Unit(
-        name="semitrailer",
-        kind=UnitKind.SEMITRAILER,
-        mass=20000.0,
-        yaw_inertia=250000.0,
-        cog_x=3.5,
-        axles=(Axle(position=0.0, tyre=TYRE),),
-        body_front=9.0,
-        body_rear=-2.0,
-    )
+    return one_axle_unit("semitrailer", UnitKind.SEMITRAILER, mass=20000.0,
+                         yaw_inertia=250000.0, cog_x=3.5, tyre=TYRE, body_front=9.0,
+                         body_rear=-2.0)  # fmt: skip
 
 
 def with_c_dolly() -> Combination:
-    truck = Unit(
-        name="truck",
-        kind=UnitKind.RIGID_TRUCK,
-        mass=TRUCK["mass"],
-        yaw_inertia=TRUCK["inertia"],
-        cog_x=TRUCK["cog"],
-        axles=(
-            Axle(position=0.0, steered=True, tyre=TYRE),
-            Axle(position=-5.0, driven=True, group=1, tyre=TYRE),
-        ),
-        body_front=1.4,
-        body_rear=-7.0,
-    )
-    dolly = Unit(
-        name="c-dolly",
-        kind=UnitKind.C_DOLLY,
-        mass=DOLLY["mass"],
-        yaw_inertia=DOLLY["inertia"],
-        cog_x=0.0,
-        axles=(Axle(position=0.0, tyre=TYRE),),
-        body_front=0.6,
-        body_rear=-0.6,
-    )
+    truck = two_axle_unit("truck", UnitKind.RIGID_TRUCK, mass=TRUCK["mass"],
+                          yaw_inertia=TRUCK["inertia"], cog_x=TRUCK["cog"], wheelbase=5.0,
+                          tyre=TYRE, body_front=1.4, body_rear=-7.0)  # fmt: skip
+    dolly = one_axle_unit("c-dolly", UnitKind.C_DOLLY, mass=DOLLY["mass"],
+                          yaw_inertia=DOLLY["inertia"], cog_x=0.0, tyre=TYRE, body_front=0.6,
+                          body_rear=-0.6)  # fmt: skip
     return Combination(
         name="truck + C-dolly + semitrailer",
         units=(truck, dolly, _semitrailer()),

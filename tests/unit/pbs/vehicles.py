@@ -2,16 +2,16 @@
 
 from __future__ import annotations
 
+from vehicle_builders import one_axle_unit, two_axle_unit
+
 from roadtrain.tyre import LinearTyre
 from roadtrain.vehicle import (
-    Axle,
     Brakes,
     Combination,
     Coupling,
     CouplingKind,
     LongitudinalParameters,
     Powertrain,
-    Unit,
     UnitKind,
 )
 
@@ -27,17 +27,16 @@ REAR_END = -7.5
 
 def rigid_truck(longitudinal: LongitudinalParameters | None = None) -> Combination:
     """A two-axle rigid truck (single axles, so its kinematic axle is the rear axle)."""
-    unit = Unit(
-        name="truck",
-        kind=UnitKind.RIGID_TRUCK,
+    unit = two_axle_unit(
+        "truck",
+        UnitKind.RIGID_TRUCK,
         mass=12000.0,
         yaw_inertia=45000.0,
         cog_x=-2.0,
         cog_height=1.2,
-        axles=(
-            Axle(position=0.0, track_width=TRACK, steered=True, tyre=TYRE),
-            Axle(position=-WHEELBASE, track_width=TRACK, driven=True, group=1, tyre=TYRE),
-        ),
+        wheelbase=WHEELBASE,
+        track_width=TRACK,
+        tyre=TYRE,
         body_front=FRONT_OVERHANG,
         body_rear=REAR_END,
         body_width=BODY_WIDTH,
@@ -48,30 +47,11 @@ def rigid_truck(longitudinal: LongitudinalParameters | None = None) -> Combinati
 def single_axle_semi() -> Combination:
     """Two-axle tractor (L = 3.7 m, fifth wheel 0.3 m ahead of the rear axle) and a one-axle
     semitrailer (kingpin 7.8 m ahead of its axle): the digest 6 item 3 example geometry."""
-    tractor = Unit(
-        name="tractor",
-        kind=UnitKind.TRACTOR,
-        mass=8000.0,
-        yaw_inertia=25000.0,
-        cog_x=-1.2,
-        axles=(
-            Axle(position=0.0, steered=True, tyre=TYRE),
-            Axle(position=-3.7, driven=True, group=1, tyre=TYRE),
-        ),
-        body_front=1.2,
-        body_rear=-4.8,
-    )
-    trailer = Unit(
-        name="semitrailer",
-        kind=UnitKind.SEMITRAILER,
-        mass=25000.0,
-        yaw_inertia=350000.0,
-        cog_x=3.0,
-        cog_height=1.8,
-        axles=(Axle(position=0.0, tyre=TYRE),),
-        body_front=8.8,
-        body_rear=-2.5,
-    )
+    tractor = two_axle_unit("tractor", UnitKind.TRACTOR, mass=8000.0, yaw_inertia=25000.0,
+                            cog_x=-1.2, wheelbase=3.7, tyre=TYRE, body_front=1.2, body_rear=-4.8)
+    trailer = one_axle_unit("semitrailer", UnitKind.SEMITRAILER, mass=25000.0,
+                            yaw_inertia=350000.0, cog_x=3.0, cog_height=1.8, tyre=TYRE,
+                            body_front=8.8, body_rear=-2.5)  # fmt: skip
     return Combination(
         name="single-axle tractor-semitrailer",
         units=(tractor, trailer),
