@@ -72,8 +72,10 @@ class Ramp:
 
 
 @dataclass(frozen=True, slots=True, kw_only=True)
-class Sine:
-    """``amplitude sin(2 pi f (t - start))`` from ``start`` on, 0 before."""
+class _SineWave:
+    """What :class:`Sine` and :class:`SingleSine` share: ``amplitude``, ``frequency`` [Hz] and
+    ``start`` [s], their checks, and the wave ``amplitude sin(2 pi f tau)`` at ``tau = t -
+    start``."""
 
     amplitude: float = quantity("input")
     frequency: float = quantity("Hz")
@@ -84,28 +86,29 @@ class Sine:
         check_positive("frequency", self.frequency)
         check_nonnegative("start", self.start)
 
-    def value(self, t: np.ndarray) -> np.ndarray:
+    def _wave(self, t: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """``tau = t - start`` [s] and the wave at ``tau``."""
         tau = np.asarray(t, dtype=float) - self.start
-        return np.where(tau >= 0.0, self.amplitude * np.sin(2 * np.pi * self.frequency * tau), 0.0)
+        return tau, self.amplitude * np.sin(2 * np.pi * self.frequency * tau)
 
 
 @dataclass(frozen=True, slots=True, kw_only=True)
-class SingleSine:
-    """One full sine period from ``start`` [s] (OpenPBS ``SingleSineSteering``), 0 otherwise."""
-
-    amplitude: float = quantity("input")
-    frequency: float = quantity("Hz")
-    start: float = quantity("s", default=0.0)
-
-    def __post_init__(self) -> None:
-        check_finite("amplitude", self.amplitude)
-        check_positive("frequency", self.frequency)
-        check_nonnegative("start", self.start)
+class Sine(_SineWave):
+    """``amplitude sin(2 pi f (t - start))`` from ``start`` on, 0 before."""
 
     def value(self, t: np.ndarray) -> np.ndarray:
-        tau = np.asarray(t, dtype=float) - self.start
+        tau, wave = self._wave(t)
+        return np.where(tau >= 0.0, wave, 0.0)
+
+
+@dataclass(frozen=True, slots=True, kw_only=True)
+class SingleSine(_SineWave):
+    """One full sine period from ``start`` [s] (OpenPBS ``SingleSineSteering``), 0 otherwise."""
+
+    def value(self, t: np.ndarray) -> np.ndarray:
+        tau, wave = self._wave(t)
         inside = (tau >= 0.0) & (tau <= 1.0 / self.frequency)
-        return np.where(inside, self.amplitude * np.sin(2 * np.pi * self.frequency * tau), 0.0)
+        return np.where(inside, wave, 0.0)
 
 
 @dataclass(frozen=True, slots=True, kw_only=True)
