@@ -13,7 +13,7 @@ import time
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from types import MappingProxyType
-from typing import Any
+from typing import Any, NotRequired, TypedDict, Unpack
 
 from roadtrain.errors import RoadtrainError
 from roadtrain.quantities import quantity
@@ -30,6 +30,7 @@ __all__ = [
     "failed_to_complete",
     "judge",
     "not_assessed",
+    "ResultIdentity",
     "timed",
 ]
 
@@ -261,59 +262,39 @@ def judge(
     )
 
 
-def not_assessed(
-    *,
-    standard: str,
-    name: str,
-    manoeuvre: str,
-    scheme: Scheme,
-    unit: str,
-    why: str,
-    citation: str = "",
-    limit: Limit | None = None,
-) -> StandardResult:
+class ResultIdentity(TypedDict):
+    """Which result a :func:`not_assessed` or :func:`failed_to_complete` result is: the
+    :class:`StandardResult` fields of the same names (``citation`` and ``limit`` optional)."""
+
+    standard: str
+    name: str
+    manoeuvre: str
+    scheme: Scheme
+    unit: str
+    citation: NotRequired[str]
+    limit: NotRequired[Limit | None]
+
+
+def not_assessed(*, why: str, **identity: Unpack[ResultIdentity]) -> StandardResult:
     """A "not assessed: why" result (no value)."""
-    return StandardResult(
-        standard=standard,
-        name=name,
-        manoeuvre=manoeuvre,
-        scheme=scheme,
-        status=Status.NOT_ASSESSED,
-        value=None,
-        unit=unit,
-        limit=limit,
-        message=why,
-        citation=citation,
-    )
+    return StandardResult(status=Status.NOT_ASSESSED, value=None, message=why, **identity)
 
 
 def failed_to_complete(
     *,
-    standard: str,
-    name: str,
-    manoeuvre: str,
-    scheme: Scheme,
-    unit: str,
     why: str,
-    citation: str = "",
-    limit: Limit | None = None,
     trace: Mapping[str, Any] | None = None,
     settings: Mapping[str, Any] | None = None,
+    **identity: Unpack[ResultIdentity],
 ) -> StandardResult:
     """A "failed to complete: why" result (no value; counts as not passed)."""
     return StandardResult(
-        standard=standard,
-        name=name,
-        manoeuvre=manoeuvre,
-        scheme=scheme,
         status=Status.FAILED_TO_COMPLETE,
         value=None,
-        unit=unit,
-        limit=limit,
         message=f"failed to complete: {why}",
-        citation=citation,
         settings=MappingProxyType(dict(settings or {})),
         trace=MappingProxyType(dict(trace or {})),
+        **identity,
     )
 
 
