@@ -100,6 +100,15 @@ def _check_token(value: str, kind: type[enum.Enum]) -> str:
     return value
 
 
+def _token_validator(name: str, kind: type[enum.Enum]) -> Any:
+    """A pydantic validator of field ``name``: its value must be a token of ``kind``."""
+
+    def check(value: str, _kind: type[enum.Enum] = kind) -> str:
+        return _check_token(value, _kind)
+
+    return field_validator(name)(check)
+
+
 # --- tyres ----------------------------------------------------------------------------------------
 def _tyre_spec(law: str, cls: type) -> type[BaseModel]:
     """A strict schema class for one tyre law, generated from the tyre dataclass fields."""
@@ -116,11 +125,7 @@ def _tyre_spec(law: str, cls: type) -> type[BaseModel]:
             token = enum_token(default) if isinstance(default, enum.Enum) else ...
             allowed = [enum_token(m) for m in hint]
             fields[f.name] = (str, Field(default=token, description=f"{description}: {allowed}"))
-
-            def check(value: str, _kind: type[enum.Enum] = hint) -> str:
-                return _check_token(value, _kind)
-
-            validators[f"check_{f.name}"] = field_validator(f.name)(check)
+            validators[f"check_{f.name}"] = _token_validator(f.name, hint)
         elif hint in (float, int, bool, str):
             fields[f.name] = (hint, Field(default=default, description=description))
         # Fields of other types have no YAML form; the tyre's own default is used.
@@ -241,10 +246,7 @@ class UnitSpec(BaseModel):
         description="Roll properties for the two-track model (default: documented estimates)",
     )
 
-    @field_validator("kind")
-    @classmethod
-    def _kind(cls, value: str) -> str:
-        return _check_token(value, UnitKind)
+    _kind = _token_validator("kind", UnitKind)
 
 
 class CouplingSpec(BaseModel):
@@ -264,10 +266,7 @@ class CouplingSpec(BaseModel):
         description="The coupling transmits vertical force",
     )
 
-    @field_validator("kind")
-    @classmethod
-    def _kind(cls, value: str) -> str:
-        return _check_token(value, CouplingKind)
+    _kind = _token_validator("kind", CouplingKind)
 
 
 class PowertrainSpec(BaseModel):
