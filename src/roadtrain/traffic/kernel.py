@@ -76,6 +76,17 @@ def _acc(
 
 
 @njit(error_model="numpy")
+def _ballistic(v: float, a: float, dt: float) -> tuple[float, float]:
+    """Station increment [m] and new speed [m/s] after ``dt`` [s] at acceleration ``a``
+    [m/s^2] from speed ``v`` [m/s] (Treiber and Kanagaraj 2015, eq. 8): a road user that would
+    reverse stops where its speed reaches 0. Scalars only (shared by both kernels)."""
+    v_new = v + a * dt
+    if v_new < 0.0:
+        return -(0.5 * v * v / a), 0.0
+    return (v + 0.5 * a * dt) * dt, v_new
+
+
+@njit(error_model="numpy")
 def _free_terms(v: FloatArray, p: FloatArray, active: NDArray[np.bool_], out: FloatArray) -> None:
     """Free-road term of every active road user at its current speed, into ``out``."""
     for i in range(v.shape[0]):
@@ -188,181 +199,125 @@ def step_kernel(
         _free_terms(v, p, active, free)
         for i in range(n):
             new_target[i] = target[i]
-        _step(dt, n_lanes, ring, road_end, s, v, acc, lane, target, progress, cooldown, length,
-              p, active, mobil_on, acc_cap, o_s, o_len, o_v, o_lo, o_hi, o_p, max_deceleration,
-              min_cooldown, all_pairs, rank, members, count, upto, free, scale, o_free, o_scale,
-              lead, lead_ds, foll, foll_ds, new_acc, new_target)  # fmt: skip
-
-
-@njit(error_model="numpy")
-def _step(
-    dt: float,
-    n_lanes: int,
-    ring: float,
-    road_end: float,
-    s: FloatArray,
-    v: FloatArray,
-    acc: FloatArray,
-    lane: NDArray[np.int64],
-    target: NDArray[np.int64],
-    progress: FloatArray,
-    cooldown: FloatArray,
-    length: FloatArray,
-    p: FloatArray,
-    active: NDArray[np.bool_],
-    mobil_on: NDArray[np.bool_],
-    acc_cap: FloatArray,
-    o_s: FloatArray,
-    o_len: FloatArray,
-    o_v: FloatArray,
-    o_lo: NDArray[np.int64],
-    o_hi: NDArray[np.int64],
-    o_p: FloatArray,
-    max_deceleration: float,
-    min_cooldown: float,
-    all_pairs: bool,
-    rank: IntArray,
-    members: IntArray,
-    count: IntArray,
-    upto: IntArray,
-    free: FloatArray,
-    scale: FloatArray,
-    o_free: FloatArray,
-    o_scale: float,
-    lead: IntArray,
-    lead_ds: FloatArray,
-    foll: IntArray,
-    foll_ds: FloatArray,
-    new_acc: FloatArray,
-    new_target: IntArray,
-) -> None:
-    """One step of :func:`step_kernel`, given the lane lists and free-road terms of this step
-    and the drivers' braking scales."""
-    n = s.shape[0]
-    for i in range(n):
-        if not active[i]:
-            continue
-        base = lane[i] - 1
-        if all_pairs:
-            neighbours_all_pairs(i, s, lane, target, active, o_s, o_lo, o_hi, ring, base,
-                                 lead, lead_ds, foll, foll_ds)  # fmt: skip
-        else:
-            neighbours_sorted(i, s, o_s, ring, base, rank, members, count, upto,
-                              lead, lead_ds, foll, foll_ds)  # fmt: skip
-        # --- IDM: free road, the leader in the own lane (k = 1) and, while changing, the leader
-        # in the target lane too; the stricter one wins
-        f_i = free[i]
-        th_i, s0_i, am_i, sc_i = p[i, TH], p[i, S0], p[i, AMAX], scale[i]
-        a_free = _idm(v[i], FAR, 0.0, f_i, th_i, s0_i, am_i, sc_i)
-        a_now = a_free
-        k_target = target[i] - base
-        for k in (1, k_target):
-            j = lead[k]
-            if j >= 0:
-                lj = length[j] if j < n else o_len[j - n]
-                vj = v[j] if j < n else o_v[j - n]
-                a_k = _acc(th_i, s0_i, am_i, sc_i, v[i], lead_ds[k] - lj, vj, f_i)
-                if a_k < a_now:
-                    a_now = a_k
-            if k_target == 1:
-                break  # not changing lanes: the target lane is the own lane
-        a_i = min(a_now, acc_cap[i])
-        new_acc[i] = max(a_i, -max_deceleration)
-
-        if not mobil_on[i] or target[i] != lane[i] or cooldown[i] < min_cooldown:
-            continue
-        # --- MOBIL (Kesting et al. 2007): old follower o ---------------------------------------
-        da_old = 0.0
-        o = foll[1]
-        if o >= 0:
-            lo_ = length[i]
-            go = -foll_ds[1] - lo_
-            gn = FAR
-            vl = v[i]
-            if lead[1] >= 0:
-                jl = lead[1]
-                gn = lead_ds[1] - foll_ds[1] - (length[jl] if jl < n else o_len[jl - n])
-                vl = v[jl] if jl < n else o_v[jl - n]
-            if o < n:
-                th, s0, am, sc, vo, fo = p[o, TH], p[o, S0], p[o, AMAX], scale[o], v[o], free[o]
-            else:
-                th, s0, am, sc = o_p[0, TH], o_p[0, S0], o_p[0, AMAX], o_scale
-                vo, fo = o_v[o - n], o_free[o - n]
-            a_o = _acc(th, s0, am, sc, vo, go, v[i], fo)
-            a_o_new = _acc(th, s0, am, sc, vo, gn, vl, fo)
-            da_old = a_o_new - a_o
-        best = 0.0
-        best_lane = lane[i]
-        for k in (0, 2):
-            ln = base + k
-            if ln < 0 or ln >= n_lanes:
+        for i in range(n):
+            if not active[i]:
                 continue
-            jl = lead[k]
-            jf = foll[k]
-            gap_lead = FAR
-            v_lead = v[i]
-            if jl >= 0:
-                gap_lead = lead_ds[k] - (length[jl] if jl < n else o_len[jl - n])
-                v_lead = v[jl] if jl < n else o_v[jl - n]
-                if gap_lead <= 0.0:
-                    continue
-                a_self = _acc(th_i, s0_i, am_i, sc_i, v[i], gap_lead, v_lead, f_i)
+            base = lane[i] - 1
+            if all_pairs:
+                neighbours_all_pairs(i, s, lane, target, active, o_s, o_lo, o_hi, ring, base,
+                                     lead, lead_ds, foll, foll_ds)  # fmt: skip
             else:
-                a_self = a_free  # the same arguments: free road, no approach rate
-            da_new = 0.0
-            if jf >= 0:
-                gap_f = -foll_ds[k] - length[i]
-                if gap_f <= 0.0:
-                    continue
-                gap_f_now = gap_f + length[i] + gap_lead if jl >= 0 else FAR
-                if jf < n:
-                    th, s0, am, sc = p[jf, TH], p[jf, S0], p[jf, AMAX], scale[jf]
-                    vf, ff = v[jf], free[jf]
+                neighbours_sorted(i, s, o_s, ring, base, rank, members, count, upto,
+                                  lead, lead_ds, foll, foll_ds)  # fmt: skip
+            # --- IDM: free road, the leader in the own lane (k = 1) and, while changing, the leader
+            # in the target lane too; the stricter one wins
+            f_i = free[i]
+            th_i, s0_i, am_i, sc_i = p[i, TH], p[i, S0], p[i, AMAX], scale[i]
+            a_free = _idm(v[i], FAR, 0.0, f_i, th_i, s0_i, am_i, sc_i)
+            a_now = a_free
+            k_target = target[i] - base
+            for k in (1, k_target):
+                j = lead[k]
+                if j >= 0:
+                    lj = length[j] if j < n else o_len[j - n]
+                    vj = v[j] if j < n else o_v[j - n]
+                    a_k = _acc(th_i, s0_i, am_i, sc_i, v[i], lead_ds[k] - lj, vj, f_i)
+                    if a_k < a_now:
+                        a_now = a_k
+                if k_target == 1:
+                    break  # not changing lanes: the target lane is the own lane
+            a_i = min(a_now, acc_cap[i])
+            new_acc[i] = max(a_i, -max_deceleration)
+
+            if not mobil_on[i] or target[i] != lane[i] or cooldown[i] < min_cooldown:
+                continue
+            # --- MOBIL (Kesting et al. 2007): old follower o -----------------------------------
+            da_old = 0.0
+            o = foll[1]
+            if o >= 0:
+                lo_ = length[i]
+                go = -foll_ds[1] - lo_
+                gn = FAR
+                vl = v[i]
+                if lead[1] >= 0:
+                    jl = lead[1]
+                    gn = lead_ds[1] - foll_ds[1] - (length[jl] if jl < n else o_len[jl - n])
+                    vl = v[jl] if jl < n else o_v[jl - n]
+                if o < n:
+                    th, s0, am, sc, vo, fo = p[o, TH], p[o, S0], p[o, AMAX], scale[o], v[o], free[o]
                 else:
                     th, s0, am, sc = o_p[0, TH], o_p[0, S0], o_p[0, AMAX], o_scale
-                    vf, ff = o_v[jf - n], o_free[jf - n]
-                a_n_new = _acc(th, s0, am, sc, vf, gap_f, v[i], ff)
-                a_n = _acc(th, s0, am, sc, vf, gap_f_now, v_lead, ff)
-                if a_n_new < -p[i, BSAFE]:
-                    continue  # safety criterion
-                da_new = a_n_new - a_n
-            incentive = a_self - a_i + p[i, POL] * (da_new + da_old)
-            bias = p[i, BIAS] if k == 2 else -p[i, BIAS]
-            margin = incentive - p[i, ATH] - bias
-            if margin > best:
-                best = margin
-                best_lane = ln
-        new_target[i] = best_lane
+                    vo, fo = o_v[o - n], o_free[o - n]
+                a_o = _acc(th, s0, am, sc, vo, go, v[i], fo)
+                a_o_new = _acc(th, s0, am, sc, vo, gn, vl, fo)
+                da_old = a_o_new - a_o
+            best = 0.0
+            best_lane = lane[i]
+            for k in (0, 2):
+                ln = base + k
+                if ln < 0 or ln >= n_lanes:
+                    continue
+                jl = lead[k]
+                jf = foll[k]
+                gap_lead = FAR
+                v_lead = v[i]
+                if jl >= 0:
+                    gap_lead = lead_ds[k] - (length[jl] if jl < n else o_len[jl - n])
+                    v_lead = v[jl] if jl < n else o_v[jl - n]
+                    if gap_lead <= 0.0:
+                        continue
+                    a_self = _acc(th_i, s0_i, am_i, sc_i, v[i], gap_lead, v_lead, f_i)
+                else:
+                    a_self = a_free  # the same arguments: free road, no approach rate
+                da_new = 0.0
+                if jf >= 0:
+                    gap_f = -foll_ds[k] - length[i]
+                    if gap_f <= 0.0:
+                        continue
+                    gap_f_now = gap_f + length[i] + gap_lead if jl >= 0 else FAR
+                    if jf < n:
+                        th, s0, am, sc = p[jf, TH], p[jf, S0], p[jf, AMAX], scale[jf]
+                        vf, ff = v[jf], free[jf]
+                    else:
+                        th, s0, am, sc = o_p[0, TH], o_p[0, S0], o_p[0, AMAX], o_scale
+                        vf, ff = o_v[jf - n], o_free[jf - n]
+                    a_n_new = _acc(th, s0, am, sc, vf, gap_f, v[i], ff)
+                    a_n = _acc(th, s0, am, sc, vf, gap_f_now, v_lead, ff)
+                    if a_n_new < -p[i, BSAFE]:
+                        continue  # safety criterion
+                    da_new = a_n_new - a_n
+                incentive = a_self - a_i + p[i, POL] * (da_new + da_old)
+                bias = p[i, BIAS] if k == 2 else -p[i, BIAS]
+                margin = incentive - p[i, ATH] - bias
+                if margin > best:
+                    best = margin
+                    best_lane = ln
+            new_target[i] = best_lane
 
-    # --- integrate ------------------------------------------------------------------------------
-    for i in range(n):
-        if not active[i]:
-            continue
-        a_i = new_acc[i]
-        acc[i] = a_i
-        v_new = v[i] + a_i * dt
-        if v_new < 0.0:
-            s[i] -= 0.5 * v[i] * v[i] / a_i
-            v[i] = 0.0
-        else:
-            s[i] += (v[i] + 0.5 * a_i * dt) * dt
-            v[i] = v_new
-        if ring > 0.0:
-            if s[i] >= ring:
-                s[i] -= ring
-        elif s[i] > road_end:
-            active[i] = False
-        if target[i] != lane[i]:
-            progress[i] += dt / p[i, DUR]
-            if progress[i] >= 1.0:
-                lane[i] = target[i]
+        # --- integrate --------------------------------------------------------------------------
+        for i in range(n):
+            if not active[i]:
+                continue
+            a_i = new_acc[i]
+            acc[i] = a_i
+            ds, v[i] = _ballistic(v[i], a_i, dt)
+            s[i] += ds
+            if ring > 0.0:
+                if s[i] >= ring:
+                    s[i] -= ring
+            elif s[i] > road_end:
+                active[i] = False
+            if target[i] != lane[i]:
+                progress[i] += dt / p[i, DUR]
+                if progress[i] >= 1.0:
+                    lane[i] = target[i]
+                    progress[i] = 0.0
+                    cooldown[i] = 0.0
+            elif new_target[i] != lane[i]:
+                target[i] = new_target[i]
                 progress[i] = 0.0
-                cooldown[i] = 0.0
-        elif new_target[i] != lane[i]:
-            target[i] = new_target[i]
-            progress[i] = 0.0
-        else:
-            cooldown[i] += dt
+            else:
+                cooldown[i] += dt
 
 
 @njit(error_model="numpy")
@@ -441,13 +396,8 @@ def idm_rollout_kernel(
                     break
             a[i] = max(a_now, -max_deceleration)
         for i in range(n):
-            v_new = v[i] + a[i] * dt
-            if v_new < 0.0:
-                s[i] -= 0.5 * v[i] * v[i] / a[i]
-                v[i] = 0.0
-            else:
-                s[i] += (v[i] + 0.5 * a[i] * dt) * dt
-                v[i] = v_new
+            ds, v[i] = _ballistic(v[i], a[i], dt)
+            s[i] += ds
         for k in range(m):
             o_s[k] += o_v[k] * dt
         s_out[:, step + 1] = s
