@@ -5,10 +5,11 @@ from __future__ import annotations
 from typing import Protocol, runtime_checkable
 
 from roadtrain.road import Road
-from roadtrain.traffic.objects import ObjectList, TrafficSnapshot
+from roadtrain.traffic.lane_table import LaneTable
+from roadtrain.traffic.objects import ObjectList, TrafficSnapshot, object_list
 from roadtrain.traffic.subject import SubjectVehicle
 
-__all__ = ["TrafficBackend"]
+__all__ = ["TrafficBackend", "LaneBackend"]
 
 
 @runtime_checkable
@@ -49,3 +50,40 @@ class TrafficBackend(Protocol):
     def close(self) -> None:
         """Release resources (a SUMO process); the backend cannot step afterwards."""
         ...
+
+
+class LaneBackend:
+    """What the shipped backends (emulated IDM/MOBIL, SUMO) share: the :class:`TrafficBackend`
+    properties read from ``_road``, ``_dt`` and ``_time`` (the backend's own clock, SUMO's in
+    SUMO), and the ground-truth object list built from :meth:`snapshot` on the lane
+    ``table``. Subclasses set those attributes and define ``step``, ``snapshot`` and
+    ``close``."""
+
+    _road: Road
+    _dt: float
+    _time: float
+    table: LaneTable
+
+    @property
+    def road(self) -> Road:
+        """The road."""
+        return self._road
+
+    @property
+    def dt(self) -> float:
+        """Time step [s]."""
+        return self._dt
+
+    @property
+    def time(self) -> float:
+        """Simulation time [s]."""
+        return self._time
+
+    def snapshot(self) -> TrafficSnapshot:
+        """The road users in lane coordinates (the subclass's)."""
+        raise NotImplementedError
+
+    def objects(self) -> ObjectList:
+        """Ground-truth object list (one row per unit box) of the road users of
+        :meth:`snapshot`."""
+        return object_list(self._road, self.table, self.snapshot())

@@ -18,6 +18,7 @@ from numpy.typing import NDArray
 from roadtrain.errors import RoadtrainValidationError
 from roadtrain.quantities import check_positive
 from roadtrain.road import Road
+from roadtrain.traffic.backend import LaneBackend
 from roadtrain.traffic.events import (
     BlindSpotCar,
     CutIn,
@@ -30,7 +31,7 @@ from roadtrain.traffic.idm import IDMParameters
 from roadtrain.traffic.kernel import DUR, V0, step_kernel
 from roadtrain.traffic.lane_table import LaneTable
 from roadtrain.traffic.mobil import MOBILParameters
-from roadtrain.traffic.objects import ObjectList, TrafficSnapshot, object_list
+from roadtrain.traffic.objects import TrafficSnapshot
 from roadtrain.traffic.population import (
     DRIVER_RANGES,
     PARAMETER_COLUMNS,
@@ -60,7 +61,7 @@ class Boundary(enum.Enum):
     RING = "ring"
 
 
-class EmulatedTraffic:
+class EmulatedTraffic(LaneBackend):
     """Road users driven by IDM and MOBIL on a road's lanes, with scripted events.
 
     Parameters
@@ -151,21 +152,6 @@ class EmulatedTraffic:
         self._order = np.zeros(0, dtype=np.int64)
 
     # --- protocol ---------------------------------------------------------------------------------
-    @property
-    def road(self) -> Road:
-        """The road."""
-        return self._road
-
-    @property
-    def dt(self) -> float:
-        """Time step [s]."""
-        return self._dt
-
-    @property
-    def time(self) -> float:
-        """Simulation time [s]."""
-        return self._time
-
     def step(self, subject: SubjectVehicle | None = None) -> None:
         """Advance by one step, with the subject vehicle's boxes (if given) as obstacles."""
         if subject is not None:
@@ -234,10 +220,6 @@ class EmulatedTraffic:
             lateral_speed=vd,
             parameters=self.params[idx].copy(),
         )
-
-    def objects(self) -> ObjectList:
-        """Ground-truth object list (one row per unit box) of the active road users."""
-        return object_list(self._road, self.table, self.snapshot())
 
     def close(self) -> None:
         """Nothing to release."""

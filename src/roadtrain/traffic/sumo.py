@@ -34,9 +34,10 @@ import numpy as np
 from roadtrain.errors import RoadtrainError, RoadtrainValidationError
 from roadtrain.quantities import check_nonnegative, check_positive, quantity
 from roadtrain.road import Road
+from roadtrain.traffic.backend import LaneBackend
 from roadtrain.traffic.kernel import AMAX, DELTA, S0, TH, V0, B
 from roadtrain.traffic.lane_table import LaneTable
-from roadtrain.traffic.objects import ObjectList, TrafficSnapshot, object_list
+from roadtrain.traffic.objects import TrafficSnapshot
 from roadtrain.traffic.opendrive_writer import write_opendrive
 from roadtrain.traffic.population import TrafficPopulation
 from roadtrain.traffic.subject import FrenetTracker, SubjectVehicle
@@ -127,7 +128,7 @@ def _main_edge(net: Path, n_lanes: int) -> tuple[str, float]:
     raise RoadtrainError(f"{net}: no edge with {n_lanes} lanes (netconvert split the road?)")
 
 
-class SumoTraffic:
+class SumoTraffic(LaneBackend):
     """Traffic driven by SUMO (see the module docstring).
 
     Parameters
@@ -241,21 +242,6 @@ class SumoTraffic:
         path.write_text(ET.tostring(root, encoding="unicode"), encoding="utf-8")
 
     # --- protocol ---------------------------------------------------------------------------------
-    @property
-    def road(self) -> Road:
-        """The road."""
-        return self._road
-
-    @property
-    def dt(self) -> float:
-        """Time step [s]."""
-        return self._dt
-
-    @property
-    def time(self) -> float:
-        """Simulation time [s] (SUMO's clock; the population departed at the first step)."""
-        return self._time
-
     def step(self, subject: SubjectVehicle | None = None) -> None:
         """Place the subject (front of its first box) in SUMO, then let SUMO step."""
         if self._closed:
@@ -356,10 +342,6 @@ class SumoTraffic:
             lateral_speed=np.zeros(idx.size),
             parameters=pop.parameters[idx].copy(),
         )
-
-    def objects(self) -> ObjectList:
-        """Ground-truth object list (one row per unit box) of the road users in SUMO."""
-        return object_list(self._road, self.table, self.snapshot())
 
     def mean_speed(self) -> float:
         """Mean speed of the road users on the road [m/s] (NaN if none)."""
