@@ -34,6 +34,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from roadtrain.files import write_json_atomic
+from roadtrain.viz.pbs_section import lane_change_ay_figure, lane_change_paths_figure
 from roadtrain.viz.report import Report, Section
 from roadtrain.viz.validity_report import validity_section
 from roadtrain.viz.vehicle_drawing import vehicle_drawing
@@ -204,30 +205,11 @@ def _figures_section(report: AssessmentReport) -> Section:
         report, "high-speed-transient-offtracking", "lane_change"
     )
     if lane is not None:
-        n = lane.n_units
-        last = max(
-            int(k.rsplit("_", 1)[1]) for k in lane.channels if k.startswith(f"axle_y_{n - 1}_")
-        )
-        fig = go.Figure()
-        fig.add_scatter(x=lane["axle_x_0_0"], y=lane["axle_y_0_0"], name="first axle")
-        fig.add_scatter(
-            x=lane[f"axle_x_{n - 1}_{last}"],
-            y=lane[f"axle_y_{n - 1}_{last}"],
-            name="last axle",
-            line={"dash": "dash"},
-        )
+        fig = lane_change_paths_figure(lane)
         _box(fig, [_verdict(report, "high-speed-transient-offtracking")])
-        fig.update_layout(
-            height=340,
-            title="Lane change: first- and last-axle paths (cf. thesis fig. 4.4)",
-            xaxis_title="x [m]",
-            yaxis_title="y [m]",
-        )
         section.figure(fig, "pbs-lane-change-paths")
-        fig = go.Figure()
-        for i in range(n):
-            ay = np.asarray(lane[f"ay_{i}"])
-            fig.add_scatter(x=lane.time, y=ay, name=f"unit {i}")
+        fig = lane_change_ay_figure(lane)
+        n = lane.n_units
         k = int(np.nanargmax(np.abs(np.asarray(lane[f"ay_{n - 1}"]))))
         fig.add_annotation(
             x=float(lane.time[k]),
@@ -235,12 +217,6 @@ def _figures_section(report: AssessmentReport) -> Section:
             text=f"peak last unit {abs(float(lane[f'ay_{n - 1}'][k])):.3g} m/s²",
         )
         _box(fig, [_verdict(report, "rearward-amplification")])
-        fig.update_layout(
-            height=340,
-            title="Lane change: lateral acceleration of each unit (CoG)",
-            xaxis_title="t [s]",
-            yaxis_title="a_y [m/s²]",
-        )
         section.figure(fig, "pbs-lane-change-ay")
     turn = _trace(report, "low-speed-swept-path", "low_speed_turn")
     if turn is not None and any(k.startswith("corner_x_") for k in turn.channels):

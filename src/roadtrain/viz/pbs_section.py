@@ -11,7 +11,7 @@ from roadtrain.viz.report import Section
 if TYPE_CHECKING:
     from roadtrain.pbs import AssessmentReport
 
-__all__ = ["pbs_rows", "pbs_section"]
+__all__ = ["lane_change_ay_figure", "lane_change_paths_figure", "pbs_rows", "pbs_section"]
 
 
 def pbs_rows(report: AssessmentReport) -> list[dict[str, Any]]:
@@ -43,10 +43,49 @@ def _trace(report: AssessmentReport, name: str) -> Any | None:
     return None
 
 
-def pbs_section(report: AssessmentReport) -> Section:
-    """The assessment: the table (``table#pbs-table``) and the lane-change figures."""
+def lane_change_paths_figure(lane: Any) -> Any:
+    """Plotly figure of the first and the last axle's paths in a lane change (the simulation
+    result ``lane``, channels ``axle_x_i_k`` / ``axle_y_i_k`` [m]; cf. thesis fig. 4.4)."""
     import plotly.graph_objects as go
 
+    n = lane.n_units
+    last = max(int(k.rsplit("_", 1)[1]) for k in lane.channels if k.startswith(f"axle_y_{n - 1}_"))
+    fig = go.Figure()
+    fig.add_scatter(x=lane["axle_x_0_0"], y=lane["axle_y_0_0"], name="first axle")
+    fig.add_scatter(
+        x=lane[f"axle_x_{n - 1}_{last}"],
+        y=lane[f"axle_y_{n - 1}_{last}"],
+        name="last axle",
+        line={"dash": "dash"},
+    )
+    fig.update_layout(
+        height=340,
+        title="Lane change: first- and last-axle paths (cf. thesis fig. 4.4)",
+        xaxis_title="x [m]",
+        yaxis_title="y [m]",
+    )
+    return fig
+
+
+def lane_change_ay_figure(lane: Any) -> Any:
+    """Plotly figure of each unit's CoG lateral acceleration ``ay_i`` [m/s^2] in a lane
+    change (the simulation result ``lane``)."""
+    import plotly.graph_objects as go
+
+    fig = go.Figure()
+    for i in range(lane.n_units):
+        fig.add_scatter(x=lane.time, y=np.asarray(lane[f"ay_{i}"]), name=f"unit {i}")
+    fig.update_layout(
+        height=340,
+        title="Lane change: lateral acceleration of each unit (CoG)",
+        xaxis_title="t [s]",
+        yaxis_title="a_y [m/s²]",
+    )
+    return fig
+
+
+def pbs_section(report: AssessmentReport) -> Section:
+    """The assessment: the table (``table#pbs-table``) and the lane-change figures."""
     c = report.combination
     level = report.network_level
     section = Section(f"PBS assessment: {c.name} ({report.scheme.value})", anchor="pbs")
@@ -58,33 +97,6 @@ def pbs_section(report: AssessmentReport) -> Section:
     section.table(pbs_rows(report), table_id="pbs-table", row_class="status")
     lane = _trace(report, "lane_change")
     if lane is not None:
-        n = lane.n_units
-        last = max(
-            int(k.rsplit("_", 1)[1]) for k in lane.channels if k.startswith(f"axle_y_{n - 1}_")
-        )
-        fig = go.Figure()
-        fig.add_scatter(x=lane["axle_x_0_0"], y=lane["axle_y_0_0"], name="first axle")
-        fig.add_scatter(
-            x=lane[f"axle_x_{n - 1}_{last}"],
-            y=lane[f"axle_y_{n - 1}_{last}"],
-            name="last axle",
-            line={"dash": "dash"},
-        )
-        fig.update_layout(
-            height=340,
-            title="Lane change: first- and last-axle paths (cf. thesis fig. 4.4)",
-            xaxis_title="x [m]",
-            yaxis_title="y [m]",
-        )
-        section.figure(fig, "pbs-lane-change-paths")
-        fig = go.Figure()
-        for i in range(n):
-            fig.add_scatter(x=lane.time, y=np.asarray(lane[f"ay_{i}"]), name=f"unit {i}")
-        fig.update_layout(
-            height=340,
-            title="Lane change: lateral acceleration of each unit (CoG)",
-            xaxis_title="t [s]",
-            yaxis_title="a_y [m/s²]",
-        )
-        section.figure(fig, "pbs-lane-change-ay")
+        section.figure(lane_change_paths_figure(lane), "pbs-lane-change-paths")
+        section.figure(lane_change_ay_figure(lane), "pbs-lane-change-ay")
     return section
