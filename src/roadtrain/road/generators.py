@@ -24,9 +24,21 @@ from roadtrain.road.reference_line import ReferenceLine
 from roadtrain.road.road import Road
 from roadtrain.road.segments import Arc, Clothoid, Continuity, Line, Segment
 
-__all__ = ["county_road", "highway"]
+__all__ = ["county_road", "highway", "two_way_section"]
 
 Seed = int | np.random.Generator
+
+
+def two_way_section(lane_width: float) -> LaneSection:
+    """One lane each way of ``lane_width`` [m]: lane 1 (left, oncoming) and lane -1 (right),
+    solid 0.1 m edge lines and a broken 0.1 m centre line (a two-lane rural road)."""
+    edge = Marking(type=MarkingType.SOLID, width=0.1)
+    return LaneSection(
+        s=0.0,
+        left=(Lane.constant(1, lane_width, marking=edge),),
+        right=(Lane.constant(-1, lane_width, marking=edge),),
+        centre_marking=Marking(type=MarkingType.BROKEN, width=0.1),
+    )
 
 
 def _truncate(seg: Segment, length: float) -> Segment:
@@ -130,6 +142,40 @@ def _vertical(
     return CubicProfile.from_records(records)
 
 
+def _alignment(
+    seed: Seed,
+    length: float,
+    lane_width: float,
+    radius: tuple[float, float],
+    max_grade: float,
+    more_positive: tuple[tuple[str, float], ...],
+    *,
+    tangent: tuple[float, float],
+    turn: tuple[float, float],
+    grade_tangent: tuple[float, float],
+    curve_radius: tuple[float, float],
+) -> tuple[list[Segment], CubicProfile]:
+    """The checked inputs and the random plan view and elevation of a generated road: the
+    horizontal segments (:func:`_horizontal`, radii in ``radius`` [m], tangents ``tangent``
+    [m], turns ``turn`` [rad]) and the vertical profile (:func:`_vertical`, tangents
+    ``grade_tangent`` [m], crest/sag radii ``curve_radius`` [m]), drawn in that order from
+    ``seed``; ``more_positive`` are further ``(name, value)`` that must be > 0."""
+    min_radius, max_radius = radius
+    for name, val in (("length", length), ("lane_width", lane_width), ("min_radius", min_radius)):
+        check_positive(name, val)
+    for name, val in more_positive:
+        check_positive(name, val)
+    check_positive("max_grade", max_grade)
+    if max_radius < min_radius:
+        raise RoadtrainValidationError("max_radius", max_radius, "must be >= min_radius")
+    rng = np.random.default_rng(seed)
+    segs = _horizontal(rng, length, radius=radius, tangent=tangent, turn=turn)
+    elevation = _vertical(
+        rng, length, max_grade=max_grade, tangent=grade_tangent, curve_radius=curve_radius
+    )
+    return segs, elevation
+
+
 def county_road(
     seed: Seed,
     *,
@@ -159,28 +205,14 @@ def county_road(
     Road
         Lane 1 (left, oncoming) and lane -1 (right, ours), solid edge lines, broken centre line.
     """
-    for name, val in (("length", length), ("lane_width", lane_width), ("min_radius", min_radius)):
-        check_positive(name, val)
-    check_positive("max_grade", max_grade)
-    if max_radius < min_radius:
-        raise RoadtrainValidationError("max_radius", max_radius, "must be >= min_radius")
-    rng = np.random.default_rng(seed)
-    segs = _horizontal(
-        rng, length, radius=(min_radius, max_radius), tangent=(40.0, 300.0), turn=(0.1, 1.0)
-    )
-    elevation = _vertical(
-        rng, length, max_grade=max_grade, tangent=(100.0, 500.0), curve_radius=(2000.0, 6000.0)
-    )
-    edge = Marking(type=MarkingType.SOLID, width=0.1)
-    section = LaneSection(
-        s=0.0,
-        left=(Lane.constant(1, lane_width, marking=edge),),
-        right=(Lane.constant(-1, lane_width, marking=edge),),
-        centre_marking=Marking(type=MarkingType.BROKEN, width=0.1),
-    )
+    segs, elevation = _alignment(
+        seed, length, lane_width, (min_radius, max_radius), max_grade, (),
+        tangent=(40.0, 300.0), turn=(0.1, 1.0),
+        grade_tangent=(100.0, 500.0), curve_radius=(2000.0, 6000.0),
+    )  # fmt: skip
     return Road(
         reference_line=ReferenceLine.chain(segs),
-        lane_sections=(section,),
+        lane_sections=(two_way_section(lane_width),),
         elevation=elevation,
         superelevation=_superelevation(segs, e0=7.5, e_max=0.05),
         name="county road",
@@ -221,19 +253,12 @@ def highway(
     """
     if isinstance(n_lanes, bool) or not isinstance(n_lanes, int) or not 2 <= n_lanes <= 4:
         raise RoadtrainValidationError("n_lanes", n_lanes, "must be an integer from 2 to 4")
-    for name, val in (("length", length), ("lane_width", lane_width), ("min_radius", min_radius)):
-        check_positive(name, val)
-    check_positive("shoulder_width", shoulder_width)
-    check_positive("max_grade", max_grade)
-    if max_radius < min_radius:
-        raise RoadtrainValidationError("max_radius", max_radius, "must be >= min_radius")
-    rng = np.random.default_rng(seed)
-    segs = _horizontal(
-        rng, length, radius=(min_radius, max_radius), tangent=(200.0, 1000.0), turn=(0.05, 0.4)
-    )
-    elevation = _vertical(
-        rng, length, max_grade=max_grade, tangent=(300.0, 1000.0), curve_radius=(10000.0, 30000.0)
-    )
+    segs, elevation = _alignment(
+        seed, length, lane_width, (min_radius, max_radius), max_grade,
+        (("shoulder_width", shoulder_width),),
+        tangent=(200.0, 1000.0), turn=(0.05, 0.4),
+        grade_tangent=(300.0, 1000.0), curve_radius=(10000.0, 30000.0),
+    )  # fmt: skip
     broken = Marking(type=MarkingType.BROKEN, width=0.15)
     solid = Marking(type=MarkingType.SOLID, width=0.3)
     lanes = [
