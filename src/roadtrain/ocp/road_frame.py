@@ -16,17 +16,8 @@ from typing import Any
 import numpy as np
 
 from roadtrain.errors import RoadtrainValidationError
-from roadtrain.road import (
-    Arc,
-    Clothoid,
-    Lane,
-    LaneSection,
-    Line,
-    Marking,
-    MarkingType,
-    ReferenceLine,
-    Road,
-)
+from roadtrain.road import Arc, Clothoid, Line, ReferenceLine, Road
+from roadtrain.road.generators import two_way_section
 
 __all__ = ["RoadFrame", "project", "polynomial", "thesis_curve"]
 
@@ -63,16 +54,9 @@ def thesis_curve(
         Clothoid(length=clothoid, curvature_start=k, curvature_end=0.0),
         Line(length=trail),
     ]
-    edge = Marking(type=MarkingType.SOLID, width=0.1)
-    section = LaneSection(
-        s=0.0,
-        left=(Lane.constant(1, lane_width, marking=edge),),
-        right=(Lane.constant(-1, lane_width, marking=edge),),
-        centre_marking=Marking(type=MarkingType.BROKEN, width=0.1),
-    )
     return Road(
         reference_line=ReferenceLine.chain(segments),
-        lane_sections=(section,),
+        lane_sections=(two_way_section(lane_width),),
         name=f"thesis fig. 5.2 curve R{radius:g}",
     )
 
