@@ -15,23 +15,21 @@ from scipy.integrate import solve_ivp
 from roadtrain.pbs.common import (
     ManoeuvreFailed,
     Scheme,
-    StandardInfo,
     StandardResult,
 )
 from roadtrain.pbs.context import Assessment
-from roadtrain.pbs.limits import citation, limits_for
+from roadtrain.pbs.limits import standard_info
 from roadtrain.pbs.longitudinal import ForceModel, force_model, missing
 
 __all__ = ["INFO", "assess", "time_to_distance"]
 
-INFO = StandardInfo(
+INFO = standard_info(
     standard="acceleration-capability",
     name="Acceleration capability (100 m from rest)",
     manoeuvre="quasi-static-acceleration-100m-v1",
     unit="s",
-    citation=citation("acceleration-capability") + "; " + "method: "
+    method="method: "
     "OpenPBS Longitudinal (digest 3.2)",
-    limits=limits_for("acceleration-capability"),
 )
 
 

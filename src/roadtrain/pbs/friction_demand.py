@@ -18,11 +18,10 @@ import numpy as np
 from roadtrain.pbs.common import (
     ManoeuvreFailed,
     Scheme,
-    StandardInfo,
     StandardResult,
 )
 from roadtrain.pbs.context import Assessment
-from roadtrain.pbs.limits import citation, limits_for
+from roadtrain.pbs.limits import standard_info
 from roadtrain.pbs.low_speed_turn import LOW_SPEED_TURN_ID, turn_run
 from roadtrain.sim import Simulation, SimulationResult, SpeedHold, Tabulated
 
@@ -32,13 +31,12 @@ __all__ = ["INFO", "PEAK_FRICTION", "assess", "friction_demand_run"]
 PEAK_FRICTION = 0.8
 SPEED = 5.0 / 3.6
 
-INFO = StandardInfo(
+INFO = standard_info(
     standard="steer-tyre-friction-demand",
     name="Steer-tyre friction demand",
     manoeuvre=LOW_SPEED_TURN_ID,
     unit="%",
-    citation=citation("steer-tyre-friction-demand") + "; " + "method: ",
-    limits=limits_for("steer-tyre-friction-demand"),
+    method="method: ",
 )
 
 

@@ -12,21 +12,20 @@ from __future__ import annotations
 
 import numpy as np
 
-from roadtrain.pbs.common import Scheme, StandardInfo, StandardResult
+from roadtrain.pbs.common import Scheme, StandardResult
 from roadtrain.pbs.context import Assessment
-from roadtrain.pbs.limits import citation, limits_for
+from roadtrain.pbs.limits import standard_info
 from roadtrain.pbs.low_speed_turn import LOW_SPEED_TURN_ID, TurnRun, path_coordinates, turn_run
 
 __all__ = ["INFO", "assess", "frontal_swing"]
 
-INFO = StandardInfo(
+INFO = standard_info(
     standard="frontal-swing",
     name="Frontal swing",
     manoeuvre=LOW_SPEED_TURN_ID,
     unit="m",
-    citation=citation("frontal-swing") + "; " + "method: working "
+    method="method: working "
     "form: excursion beyond the straight-running offset",
-    limits=limits_for("frontal-swing"),
 )
 
 

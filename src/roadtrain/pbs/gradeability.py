@@ -13,20 +13,19 @@ import math
 
 from scipy.optimize import brentq
 
-from roadtrain.pbs.common import StandardInfo, StandardResult
+from roadtrain.pbs.common import StandardResult
 from roadtrain.pbs.context import Assessment
-from roadtrain.pbs.limits import citation, limits_for
+from roadtrain.pbs.limits import standard_info
 from roadtrain.pbs.longitudinal import ForceModel, force_model, missing
 
 __all__ = ["INFO", "assess", "sustained_speed"]
 
-INFO = StandardInfo(
+INFO = standard_info(
     standard="gradeability-b",
     name="Gradeability B (speed on 1 % grade)",
     manoeuvre="quasi-static-climb-1pct-v1",
     unit="km/h",
-    citation=citation("gradeability-b") + "; " + "method: digest 3.4",
-    limits=limits_for("gradeability-b"),
+    method="method: digest 3.4",
 )
 
 

@@ -31,7 +31,7 @@ from collections.abc import Mapping
 from dataclasses import dataclass
 from types import MappingProxyType
 
-from roadtrain.pbs.common import Comparison, Limit, Scheme
+from roadtrain.pbs.common import Comparison, Limit, Scheme, StandardInfo
 
 __all__ = [
     "LIMITS",
@@ -45,6 +45,7 @@ __all__ = [
     "citation",
     "limits_for",
     "reference_limit",
+    "standard_info",
 ]
 
 #: Where the provenance of every number is written down (path in the repository).
@@ -263,3 +264,20 @@ def citation(standard: str) -> str:
     if not parts:
         parts.append("no limit in any scheme")
     return "; ".join(parts) + f"; provenance: {PROVENANCE_FILE}"
+
+
+def standard_info(
+    *, standard: str, name: str, manoeuvre: str, unit: str, method: str | None = None
+) -> StandardInfo:
+    """The :class:`StandardInfo` of a standard with limits in this table: its limits per
+    scheme (:func:`limits_for`) and its clause citation (:func:`citation`), followed by
+    ``"; " + method`` when ``method`` is given."""
+    cited = citation(standard) if method is None else citation(standard) + "; " + method
+    return StandardInfo(
+        standard=standard,
+        name=name,
+        manoeuvre=manoeuvre,
+        unit=unit,
+        citation=cited,
+        limits=limits_for(standard),
+    )

@@ -21,29 +21,25 @@ import importlib
 from collections.abc import Sequence
 from typing import Any
 
-from roadtrain.pbs.common import StandardInfo, StandardResult
+from roadtrain.pbs.common import StandardResult
 from roadtrain.pbs.context import Assessment
-from roadtrain.pbs.limits import citation, limits_for
+from roadtrain.pbs.limits import standard_info
 
 __all__ = ["INFO_LTR", "INFO_SRT", "assess", "assess_ltr", "rearmost_unit_srt", "roll_model"]
 
-INFO_SRT = StandardInfo(
+INFO_SRT = standard_info(
     standard="static-rollover-threshold",
     name="Static rollover threshold",
     manoeuvre="steady-ramp-steer-or-tilt-v1",
     unit="g",
-    citation=citation("static-rollover-threshold") + "; " + "method: thesis section 4.4, fig. 4.5",
-    limits=limits_for("static-rollover-threshold"),
+    method="method: thesis section 4.4, fig. 4.5",
 )
-INFO_LTR = StandardInfo(
+INFO_LTR = standard_info(
     standard="load-transfer-ratio",
     name="Load transfer ratio",
     manoeuvre="sae-j2179-lane-change-v1",
     unit="-",
-    citation=citation("load-transfer-ratio")
-    + "; "
-    + "RTAC measure, reported beside the value, not judged",
-    limits=limits_for("load-transfer-ratio"),
+    method="RTAC measure, reported beside the value, not judged",
 )
 
 _MISSING = (

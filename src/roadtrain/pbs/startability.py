@@ -16,7 +16,7 @@ from scipy.optimize import brentq
 
 from roadtrain.pbs.common import Scheme, StandardInfo, StandardResult
 from roadtrain.pbs.context import Assessment
-from roadtrain.pbs.limits import citation, limits_for
+from roadtrain.pbs.limits import standard_info
 from roadtrain.pbs.longitudinal import ForceModel, force_model, grade_percent, missing
 
 __all__ = [
@@ -27,21 +27,19 @@ __all__ = [
     "max_grade",
 ]
 
-INFO_STARTABILITY = StandardInfo(
+INFO_STARTABILITY = standard_info(
     standard="startability",
     name="Startability",
     manoeuvre="quasi-static-start-on-grade-v1",
     unit="%",
-    citation=citation("startability") + "; " + "method: digest 3.4",
-    limits=limits_for("startability"),
+    method="method: digest 3.4",
 )
-INFO_GRADEABILITY_A = StandardInfo(
+INFO_GRADEABILITY_A = standard_info(
     standard="gradeability-a",
     name="Gradeability A (maintain motion)",
     manoeuvre="quasi-static-climb-5kmh-v1",
     unit="%",
-    citation=citation("gradeability-a") + "; " + "method: ",
-    limits=limits_for("gradeability-a"),
+    method="method: ",
 )
 
 

@@ -11,9 +11,9 @@ deceleration (>= 5.0 m/s^2 there) is reported in ``extra``. Applied in both sche
 
 from __future__ import annotations
 
-from roadtrain.pbs.common import StandardInfo, StandardResult
+from roadtrain.pbs.common import StandardResult
 from roadtrain.pbs.context import Assessment
-from roadtrain.pbs.limits import citation, limits_for
+from roadtrain.pbs.limits import standard_info
 from roadtrain.pbs.longitudinal import ForceModel, force_model, missing
 
 __all__ = ["INFO", "assess", "stopping_distance"]
@@ -21,13 +21,12 @@ __all__ = ["INFO", "assess", "stopping_distance"]
 SPEED_KMH = 60.0
 _LIMIT = 0.15 * SPEED_KMH + SPEED_KMH**2 / 130.0
 
-INFO = StandardInfo(
+INFO = standard_info(
     standard="stopping-distance",
     name="Stopping distance from 60 km/h",
     manoeuvre="quasi-static-stop-60kmh-v1",
     unit="m",
-    citation=citation("stopping-distance") + "; " + "thesis section 4.4",
-    limits=limits_for("stopping-distance"),
+    method="thesis section 4.4",
 )
 
 

@@ -19,9 +19,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from roadtrain.pbs.common import Scheme, StandardInfo, StandardResult
+from roadtrain.pbs.common import Scheme, StandardResult
 from roadtrain.pbs.context import Assessment
-from roadtrain.pbs.limits import citation, limits_for
+from roadtrain.pbs.limits import standard_info
 from roadtrain.pbs.low_speed_turn import (
     LOW_SPEED_TURN_ID,
     TurnRun,
@@ -32,13 +32,12 @@ from roadtrain.pbs.low_speed_turn import (
 
 __all__ = ["INFO", "assess", "swept_path_width"]
 
-INFO = StandardInfo(
+INFO = standard_info(
     standard="low-speed-swept-path",
     name="Low-speed swept path",
     manoeuvre=LOW_SPEED_TURN_ID,
     unit="m",
-    citation=citation("low-speed-swept-path") + "; " + "method: OpenPBS LowSpeedCurve (digest 3.2)",
-    limits=limits_for("low-speed-swept-path"),
+    method="method: OpenPBS LowSpeedCurve (digest 3.2)",
 )
 
 

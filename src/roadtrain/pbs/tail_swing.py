@@ -14,21 +14,20 @@ from __future__ import annotations
 
 import numpy as np
 
-from roadtrain.pbs.common import Scheme, StandardInfo, StandardResult
+from roadtrain.pbs.common import Scheme, StandardResult
 from roadtrain.pbs.context import Assessment
-from roadtrain.pbs.limits import citation, limits_for
+from roadtrain.pbs.limits import standard_info
 from roadtrain.pbs.low_speed_turn import LOW_SPEED_TURN_ID, turn_run
 from roadtrain.sim import SimulationResult
 
 __all__ = ["INFO", "assess", "tail_swing"]
 
-INFO = StandardInfo(
+INFO = standard_info(
     standard="tail-swing",
     name="Tail swing",
     manoeuvre=LOW_SPEED_TURN_ID,
     unit="m",
-    citation=citation("tail-swing") + "; " + "method: ",
-    limits=limits_for("tail-swing"),
+    method="method: ",
 )
 
 

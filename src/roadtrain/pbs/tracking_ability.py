@@ -26,7 +26,7 @@ import numpy as np
 
 from roadtrain.pbs.common import Scheme, StandardInfo, StandardResult
 from roadtrain.pbs.context import Assessment
-from roadtrain.pbs.limits import citation, limits_for
+from roadtrain.pbs.limits import standard_info
 from roadtrain.units import G
 from roadtrain.vehicle import Combination, static_loads
 
@@ -34,14 +34,13 @@ __all__ = ["INFO_SLO", "INFO_TASP", "assess", "assess_slo", "crossfall_steady_st
 
 MANOEUVRE_ID = "crossfall-steady-straight-v1"
 
-INFO_TASP = StandardInfo(
+INFO_TASP = standard_info(
     standard="tracking-ability-straight-path",
     name="Tracking ability on a straight path",
     manoeuvre=MANOEUVRE_ID,
     unit="m",
-    citation=citation("tracking-ability-straight-path") + "; " + "method: without road "
+    method="method: without road "
     "roughness; steady crab on crossfall, linear tyres",
-    limits=limits_for("tracking-ability-straight-path"),
 )
 INFO_SLO = StandardInfo(
     standard="straight-line-offtracking",

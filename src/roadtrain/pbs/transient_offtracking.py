@@ -14,23 +14,22 @@ from __future__ import annotations
 
 import numpy as np
 
-from roadtrain.pbs.common import Scheme, StandardInfo, StandardResult
+from roadtrain.pbs.common import Scheme, StandardResult
 from roadtrain.pbs.context import Assessment
 from roadtrain.pbs.highspeed import lane_change_run
 from roadtrain.pbs.lane_change import LANE_CHANGE_ID
-from roadtrain.pbs.limits import citation, limits_for
+from roadtrain.pbs.limits import standard_info
 from roadtrain.sim import SimulationResult
 
 __all__ = ["INFO", "assess", "transient_offtracking"]
 
-INFO = StandardInfo(
+INFO = standard_info(
     standard="high-speed-transient-offtracking",
     name="High-speed transient off-tracking",
     manoeuvre=LANE_CHANGE_ID,
     unit="m",
-    citation=citation("high-speed-transient-offtracking") + "; " + "method: SAE J2179 lane change; "
+    method="method: SAE J2179 lane change; "
     "thesis section 4.4 and fig. 4.4",
-    limits=limits_for("high-speed-transient-offtracking"),
 )
 
 

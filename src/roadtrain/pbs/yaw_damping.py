@@ -37,10 +37,10 @@ from typing import Any
 
 import numpy as np
 
-from roadtrain.pbs.common import ManoeuvreFailed, StandardInfo, StandardResult
+from roadtrain.pbs.common import ManoeuvreFailed, StandardResult
 from roadtrain.pbs.context import Assessment
 from roadtrain.pbs.highspeed import yaw_damping_speed
-from roadtrain.pbs.limits import citation, limits_for
+from roadtrain.pbs.limits import standard_info
 from roadtrain.sim.manoeuvres import ManoeuvreId, OpenLoopManoeuvre
 
 __all__ = [
@@ -60,13 +60,11 @@ PARTICIPATION = 0.05
 #: Peak lateral acceleration of the pulse response kept in the linear regime [g].
 _PULSE_AY_G = 0.1
 
-INFO = StandardInfo(
+INFO = standard_info(
     standard="yaw-damping",
     name="Yaw damping coefficient",
     manoeuvre=ManoeuvreId.PULSE_STEER.value,
     unit="-",
-    citation=citation("yaw-damping"),
-    limits=limits_for("yaw-damping"),
 )
 
 
