@@ -53,6 +53,11 @@ __all__ = [
     "AXLE_OUT_SIZE",
     "slip_denominator",
     "cholesky_solve_in_place",
+    "input_layout",
+    "body_forces",
+    "mirror_lower",
+    "unit_accelerations",
+    "chain_rates",
     "one_track_dynamics",
     "one_track_rhs",
     "unit_poses",
@@ -190,6 +195,77 @@ def propagate_coupling(
 
 
 @generic
+def input_layout(u: Any, axle_real: Any, scalars: Any) -> Any:
+    """What both models read first from the inputs and the scalars: the number of axles and of
+    steered axles, gravity [m/s^2], the rolling coefficient [-], the slip regularisation speed
+    [m/s] and the sine of the grade input (the last element of ``u``) [-]."""
+    n_axles = axle_real.shape[0]
+    n_steer = u.shape[0] - n_axles - 1
+    gravity = scalars[S_GRAVITY]
+    rolling = scalars[S_ROLLING]
+    v_eps = scalars[S_V_EPS]
+    grade = u[n_steer + n_axles]
+    sin_grade = sin(grade)
+    return n_axles, n_steer, gravity, rolling, v_eps, sin_grade
+
+
+@generic
+def body_forces(i: Any, mass: Any, gravity: Any, sin_grade: Any, vx: Any, scalars: Any) -> Any:
+    """External force on unit ``i`` before its tyres, in its axes [N, N, N m]: the grade's
+    weight component and, on unit 0, the aerodynamic drag ``c_d v_x |v_x|`` (thesis eq. 4.8)."""
+    fx = -mass * gravity * sin_grade
+    fy = 0.0 * vx
+    mz = 0.0 * vx
+    if i == 0:
+        fx = fx - scalars[S_DRAG] * vx * fabs(vx)
+    return fx, fy, mz
+
+
+@generic
+def mirror_lower(matrix: Any, size: Any) -> Any:
+    """Copy the lower triangle of the square ``matrix`` (first ``size`` rows) onto the upper."""
+    for a in range(size):
+        for b in range(a + 1, size):
+            matrix[a, b] = matrix[b, a]
+    return matrix
+
+
+@generic
+def unit_accelerations(jac: Any, dw: Any, i: Any, col: Any, n_terms: Any, unit_out: Any) -> Any:
+    """``dnu_i/dt = J_i dw/dt + beta_i`` of unit ``i`` (``beta_i`` in column ``col`` of
+    ``jac``, ``J_i`` non-zero in its first ``n_terms`` columns) into ``unit_out[i, 3:8]``: the
+    body accelerations and the CoG accelerations ``a_x = dv_x/dt - r v_y``,
+    ``a_y = dv_y/dt + r v_x``."""
+    dvx = jac[3 * i, col]
+    dvy = jac[3 * i + 1, col]
+    dr = jac[3 * i + 2, col]
+    for j in range(n_terms):
+        dvx = dvx + jac[3 * i, j] * dw[j]
+        dvy = dvy + jac[3 * i + 1, j] * dw[j]
+        dr = dr + jac[3 * i + 2, j] * dw[j]
+    unit_out[i, 3] = dvx
+    unit_out[i, 4] = dvy
+    unit_out[i, 5] = dr
+    unit_out[i, 6] = dvx - unit_out[i, 2] * unit_out[i, 1]
+    unit_out[i, 7] = dvy + unit_out[i, 2] * unit_out[i, 0]
+    return unit_out
+
+
+@generic
+def chain_rates(x: Any, dw: Any, nq: Any, dx: Any) -> Any:
+    """The chain's part of ``dx/dt`` into ``dx[:2 nq]``: unit 0's CoG velocity in the earth
+    frame, the yaw and articulation rates, and the generalised accelerations ``dw``."""
+    psi = x[2]
+    dx[0] = x[nq] * cos(psi) - x[nq + 1] * sin(psi)
+    dx[1] = x[nq] * sin(psi) + x[nq + 1] * cos(psi)
+    for j in range(2, nq):
+        dx[j] = x[nq + j]
+    for j in range(nq):
+        dx[nq + j] = dw[j]
+    return dx
+
+
+@generic
 def one_track_dynamics(
     x: Any,
     u: Any,
@@ -221,13 +297,7 @@ def one_track_dynamics(
     """
     n = unit_real.shape[0]
     nq = n + 2
-    n_axles = axle_real.shape[0]
-    n_steer = u.shape[0] - n_axles - 1
-    gravity = scalars[S_GRAVITY]
-    rolling = scalars[S_ROLLING]
-    v_eps = scalars[S_V_EPS]
-    grade = u[n_steer + n_axles]
-    sin_grade = sin(grade)
+    n_axles, n_steer, gravity, rolling, v_eps, sin_grade = input_layout(u, axle_real, scalars)
 
     mass_matrix = zeros2(nq, nq)
     forcing = zeros1(nq)
@@ -265,11 +335,7 @@ def one_track_dynamics(
         unit_out[i, 2] = r
 
         # external forces on unit i, in its axes, about its CoG
-        fx = -mass * gravity * sin_grade
-        fy = 0.0 * vx
-        mz = 0.0 * vx
-        if i == 0:
-            fx = fx - scalars[S_DRAG] * vx * fabs(vx)
+        fx, fy, mz = body_forces(i, mass, gravity, sin_grade, vx, scalars)
         first = unit_int[i, UI_FIRST_AXLE]
         for k in range(first, first + unit_int[i, UI_N_AXLES]):
             lx = axle_real[k, A_X]
@@ -320,9 +386,7 @@ def one_track_dynamics(
                 value = mass * (jxa * jac[3 * i, b] + jya * jac[3 * i + 1, b])
                 value = value + inertia * jra * jac[3 * i + 2, b]
                 mass_matrix[a, b] = mass_matrix[a, b] + value
-    for a in range(nq):
-        for b in range(a + 1, nq):
-            mass_matrix[a, b] = mass_matrix[b, a]
+    mirror_lower(mass_matrix, nq)
     for i in range(n):
         if unit_int[i, UI_LOCKED] != 0:
             # locked coupling (C-dolly): its articulation rate stays zero (d2theta/dt2 = 0),
@@ -340,28 +404,9 @@ def one_track_dynamics(
 
     # accelerations of every unit: dnu_i/dt = J_i dw/dt + beta_i
     for i in range(n):
-        dvx = jac[3 * i, nq]
-        dvy = jac[3 * i + 1, nq]
-        dr = jac[3 * i + 2, nq]
-        for j in range(3 + i):
-            dvx = dvx + jac[3 * i, j] * dw[j]
-            dvy = dvy + jac[3 * i + 1, j] * dw[j]
-            dr = dr + jac[3 * i + 2, j] * dw[j]
-        unit_out[i, 3] = dvx
-        unit_out[i, 4] = dvy
-        unit_out[i, 5] = dr
-        unit_out[i, 6] = dvx - unit_out[i, 2] * unit_out[i, 1]
-        unit_out[i, 7] = dvy + unit_out[i, 2] * unit_out[i, 0]
+        unit_accelerations(jac, dw, i, nq, 3 + i, unit_out)
 
-    dx = zeros1(2 * nq)
-    psi = x[2]
-    dx[0] = x[nq] * cos(psi) - x[nq + 1] * sin(psi)
-    dx[1] = x[nq] * sin(psi) + x[nq + 1] * cos(psi)
-    for j in range(2, nq):
-        dx[j] = x[nq + j]
-    for j in range(nq):
-        dx[nq + j] = dw[j]
-    return dx
+    return chain_rates(x, dw, nq, zeros1(2 * nq))
 
 
 @generic

@@ -38,17 +38,13 @@ from __future__ import annotations
 
 from typing import Any
 
-from roadtrain.backends import cos, fabs, fmax, fmin, generic, select, sin, zeros1, zeros2
+from roadtrain.backends import cos, fmax, fmin, generic, select, sin, zeros1, zeros2
 from roadtrain.models.layout import (
     A_FZ,
     A_HALF_TRACK,
     A_X,
     AI_LAW,
     AI_STEER,
-    S_DRAG,
-    S_GRAVITY,
-    S_ROLLING,
-    S_V_EPS,
     U_FRONT,
     U_INERTIA,
     U_MASS,
@@ -59,9 +55,14 @@ from roadtrain.models.layout import (
 from roadtrain.models.one_track_equations import (
     AXLE_OUT_SIZE,
     UNIT_OUT_SIZE,
+    body_forces,
+    chain_rates,
     cholesky_solve_in_place,
+    input_layout,
+    mirror_lower,
     propagate_coupling,
     slip_denominator,
+    unit_accelerations,
 )
 from roadtrain.tyre import (
     P_COMBINED_SLIP,
@@ -251,13 +252,7 @@ def two_track_core(
     nq = n + 2
     n_groups = (x.shape[0] - 2 * nq) // 2
     nw = nq + n_groups
-    n_axles = axle_real.shape[0]
-    n_steer = u.shape[0] - n_axles - 1
-    gravity = scalars[S_GRAVITY]
-    rolling = scalars[S_ROLLING]
-    v_eps = scalars[S_V_EPS]
-    grade = u[n_steer + n_axles]
-    sin_grade = sin(grade)
+    n_axles, n_steer, gravity, rolling, v_eps, sin_grade = input_layout(u, axle_real, scalars)
 
     mass_matrix = zeros2(nw, nw)
     forcing = zeros1(nw)
@@ -324,13 +319,9 @@ def two_track_core(
         unit_out[i, 1] = vy
         unit_out[i, 2] = r
 
-        fx = -mass * gravity * sin_grade
-        fy = 0.0 * vx
-        mz = 0.0 * vx
+        fx, fy, mz = body_forces(i, mass, gravity, sin_grade, vx, scalars)
         # gravity on the displaced sprung CoG (destabilising), suspension moments subtracted below
         mroll = mu * gravity * phi
-        if i == 0:
-            fx = fx - scalars[S_DRAG] * vx * fabs(vx)
         first = unit_int[i, UI_FIRST_AXLE]
         for k in range(first, first + unit_int[i, UI_N_AXLES]):
             lx = axle_real[k, A_X]
@@ -442,39 +433,19 @@ def two_track_core(
                 if a == col_p and b == col_p:
                     value = value + roll_inertia
                 mass_matrix[a, b] = mass_matrix[a, b] + value
-    for a in range(nw):
-        for b in range(a + 1, nw):
-            mass_matrix[a, b] = mass_matrix[b, a]
+    mirror_lower(mass_matrix, nw)
 
     dw = cholesky_solve_in_place(mass_matrix, forcing)
 
     for i in range(n):
         g = unit_int[i, UI_ROLL_GROUP]
-        dvx = jac[3 * i, nw]
-        dvy = jac[3 * i + 1, nw]
-        dr = jac[3 * i + 2, nw]
-        for j in range(nw):
-            dvx = dvx + jac[3 * i, j] * dw[j]
-            dvy = dvy + jac[3 * i + 1, j] * dw[j]
-            dr = dr + jac[3 * i + 2, j] * dw[j]
-        unit_out[i, 3] = dvx
-        unit_out[i, 4] = dvy
-        unit_out[i, 5] = dr
-        unit_out[i, 6] = dvx - unit_out[i, 2] * unit_out[i, 1]
-        unit_out[i, 7] = dvy + unit_out[i, 2] * unit_out[i, 0]
+        unit_accelerations(jac, dw, i, nw, nw, unit_out)
         roll_out[i, 0] = x[2 * nq + g]
         roll_out[i, 1] = x[2 * nq + n_groups + g]
         roll_out[i, 2] = dw[nq + g]
         roll_out[i, 3] = unit_out[i, 7] - unit_real[i, U_ROLL_ARM] * dw[nq + g]
 
-    dx = zeros1(2 * nq + 2 * n_groups)
-    psi = x[2]
-    dx[0] = x[nq] * cos(psi) - x[nq + 1] * sin(psi)
-    dx[1] = x[nq] * sin(psi) + x[nq + 1] * cos(psi)
-    for j in range(2, nq):
-        dx[j] = x[nq + j]
-    for j in range(nq):
-        dx[nq + j] = dw[j]
+    dx = chain_rates(x, dw, nq, zeros1(2 * nq + 2 * n_groups))
     for g in range(n_groups):
         dx[2 * nq + g] = x[2 * nq + n_groups + g]
         dx[2 * nq + n_groups + g] = dw[nq + g]
