@@ -357,32 +357,25 @@ class StandardInfo:
             **kwargs,
         )
 
-    def not_assessed(self, scheme: Scheme, why: str) -> StandardResult:
-        """:func:`not_assessed` with this standard's identity filled in."""
-        return not_assessed(
+    def identity(self, scheme: Scheme) -> ResultIdentity:
+        """This standard's identity under ``scheme`` (its limit there, if any)."""
+        return ResultIdentity(
             standard=self.standard,
             name=self.name,
             manoeuvre=self.manoeuvre,
             scheme=scheme,
             unit=self.unit,
-            why=why,
             citation=self.citation,
             limit=self.limit(scheme),
         )
 
+    def not_assessed(self, scheme: Scheme, why: str) -> StandardResult:
+        """:func:`not_assessed` with this standard's identity filled in."""
+        return not_assessed(why=why, **self.identity(scheme))
+
     def failed_to_complete(self, scheme: Scheme, why: str, **kwargs: Any) -> StandardResult:
         """:func:`failed_to_complete` with this standard's identity filled in."""
-        return failed_to_complete(
-            standard=self.standard,
-            name=self.name,
-            manoeuvre=self.manoeuvre,
-            scheme=scheme,
-            unit=self.unit,
-            why=why,
-            citation=self.citation,
-            limit=self.limit(scheme),
-            **kwargs,
-        )
+        return failed_to_complete(why=why, **kwargs, **self.identity(scheme))
 
 
 def _standard_result(state: dict[str, Any]) -> StandardResult:
