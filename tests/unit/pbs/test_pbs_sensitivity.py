@@ -5,10 +5,9 @@ from __future__ import annotations
 
 import pytest
 
-from roadtrain import pbs
-from roadtrain.pbs import Status
 from roadtrain.pbs.sensitivity import sensitivity, variants
 
+from .brute_force import brute_force_results
 from .vehicles import single_axle_semi
 
 STANDARDS = ("yaw-damping", "low-speed-swept-path")
@@ -40,17 +39,10 @@ def test_worst_case_equals_a_brute_force_loop(setup) -> None:  # type: ignore[no
     _, chosen, report = setup
     assert len(report.variants) == len(chosen)
     for row in report.standards:
-        brute = []
-        for v in chosen:
-            r = pbs.assess(
-                v.combination, "ntc", speed_offset=v.speed_offset, standards=[row.standard]
-            ).results[0]
-            failing = r.status in (Status.FAILED, Status.FAILED_TO_COMPLETE)
-            sign = -1.0 if r.limit is not None and r.limit.comparison.value == ">=" else 1.0
-            brute.append(((failing, r.level or 0, sign * (r.value or 0.0)), v.label, r.value))
-        key, label, value = max(brute, key=lambda b: b[0])
+        brute = brute_force_results(chosen, row.standard)
+        _, label, worst = max(brute, key=lambda b: b[0])
         assert row.worst_variant == label
-        assert row.worst.value == pytest.approx(value, rel=1e-12)
+        assert row.worst.value == pytest.approx(worst.value, rel=1e-12)
     by_standard = {row.standard: row for row in report.standards}
     # less cornering stiffness or more payload lowers the yaw damping (independent direction)
     assert by_standard["yaw-damping"].worst_parameter in {"cornering-stiffness", "payload", "speed"}

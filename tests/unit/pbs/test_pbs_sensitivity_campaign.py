@@ -6,13 +6,12 @@ from __future__ import annotations
 
 import pytest
 
-from roadtrain import pbs
 from roadtrain.campaign.runner import Executor
 from roadtrain.campaign.runs import execute, execute_batch
 from roadtrain.campaign.sensitivity import run_sensitivity, variant_code
-from roadtrain.pbs import Status
 from roadtrain.pbs.sensitivity import variants
 
+from .brute_force import brute_force_results
 from .vehicles import single_axle_semi
 
 STANDARDS = ("yaw-damping", "low-speed-swept-path")
@@ -34,14 +33,7 @@ def test_worst_case_equals_a_brute_force_loop(campaign) -> None:  # type: ignore
     chosen = variants(c, **STEPS)  # the 50 m hitch shift is no valid combination: left out
     assert [v.label for v in report.variants] == [v.label for v in chosen]
     for row in report.standards:
-        brute = []
-        for v in chosen:
-            r = pbs.assess(
-                v.combination, "ntc", speed_offset=v.speed_offset, standards=[row.standard]
-            ).results[0]
-            failing = r.status in (Status.FAILED, Status.FAILED_TO_COMPLETE)
-            sign = -1.0 if r.limit is not None and r.limit.comparison.value == ">=" else 1.0
-            brute.append(((failing, r.level or 0, sign * (r.value or 0.0)), v.label, r))
+        brute = brute_force_results(chosen, row.standard)
         _, label, worst = max(brute, key=lambda b: b[0])
         assert row.worst_variant == label
         assert row.worst.value == pytest.approx(worst.value, rel=1e-9)
