@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from finite_differences import fd_jacobians
 from scipy import signal
 
 from roadtrain.models import OneTrackModel, Resistance, linearise
@@ -24,17 +25,7 @@ def test_linearisation_equals_a_finite_difference_jacobian(name: str) -> None:
     u0 = np.zeros(model.n_inputs)
     keep = [model.state_names.index(s) for s in lin.state_names]
     steer = [model.input_names.index(s) for s in lin.input_names]
-    step = 1e-6
-    a_fd = np.zeros((model.n_states, model.n_states))
-    for j in range(model.n_states):
-        dx = np.zeros(model.n_states)
-        dx[j] = step
-        a_fd[:, j] = (model.rhs(0, x0 + dx, u0) - model.rhs(0, x0 - dx, u0)) / (2 * step)
-    b_fd = np.zeros((model.n_states, len(steer)))
-    for j, k in enumerate(steer):
-        du = np.zeros(model.n_inputs)
-        du[k] = step
-        b_fd[:, j] = (model.rhs(0, x0, u0 + du) - model.rhs(0, x0, u0 - du)) / (2 * step)
+    a_fd, b_fd = fd_jacobians(model, x0, u0, steer)
     scale = np.max(np.abs(lin.a))
     np.testing.assert_allclose(lin.a, a_fd[np.ix_(keep, keep)], atol=1e-6 * scale)
     np.testing.assert_allclose(lin.b, b_fd[keep], atol=1e-6 * np.max(np.abs(lin.b)))

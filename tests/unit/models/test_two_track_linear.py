@@ -4,6 +4,7 @@ model's (the roll modes come on top)."""
 from __future__ import annotations
 
 import numpy as np
+from finite_differences import fd_jacobians
 
 from roadtrain.models import OneTrackModel, Resistance, linearise
 from roadtrain.models.two_track import TwoTrackModel
@@ -20,12 +21,7 @@ def test_two_track_linearisation_equals_finite_differences() -> None:
     x0 = model.initial_state(speed)
     u0 = np.zeros(model.n_inputs)
     keep = [model.state_names.index(s) for s in lin.state_names]
-    step = 1e-6
-    a_fd = np.zeros((model.n_states, model.n_states))
-    for j in range(model.n_states):
-        dx = np.zeros(model.n_states)
-        dx[j] = step
-        a_fd[:, j] = (model.rhs(0, x0 + dx, u0) - model.rhs(0, x0 - dx, u0)) / (2 * step)
+    a_fd, _ = fd_jacobians(model, x0, u0, [])
     np.testing.assert_allclose(lin.a, a_fd[np.ix_(keep, keep)], atol=1e-5 * np.max(np.abs(lin.a)))
 
 
