@@ -10,6 +10,7 @@ changes no scenario (the digest tests of ``tests/unit/tsp/test_tsp_random_highwa
 from __future__ import annotations
 
 import dataclasses
+from collections.abc import Callable
 from typing import Any
 
 import numpy as np
@@ -102,6 +103,30 @@ def _population(draw: _Draw, road: Road, n_vehicles: int, extent: float) -> Traf
     )
 
 
+def _scenario(
+    version: str,
+    seed: int,
+    description: str,
+    draw: _Draw,
+    build: Callable[[Road], EmulatedTraffic],
+    lane: int,
+    speed: float,
+    station: float,
+) -> Scenario:
+    """The 30 s scenario ``random-highway-<version>-seed<seed>``: the subject starts in
+    ``lane`` at ``speed`` [m/s] at ``station`` [m] of the drawn road."""
+    return Scenario(
+        id=f"random-highway-{version}-seed{seed}",
+        description=description,
+        road=draw.road,
+        traffic=build,
+        lane_id=lane,
+        speed=float(speed),
+        station=station,
+        duration=30.0,
+    )
+
+
 def random_highway(
     seed: int,
     *,
@@ -130,16 +155,8 @@ def random_highway(
         pop = subset_population(pop, keep)
         return EmulatedTraffic(r, pop, dt=0.1, events=tuple(events))  # type: ignore[arg-type]
 
-    return Scenario(
-        id=f"random-highway-v1-seed{seed}",
-        description=f"random highway, {n_vehicles} road users, seed {seed}",
-        road=draw.road,
-        traffic=build,
-        lane_id=lane,
-        speed=float(rng.uniform(*speed_range)),
-        station=60.0,
-        duration=30.0,
-    )
+    description = f"random highway, {n_vehicles} road users, seed {seed}"
+    return _scenario("v1", seed, description, draw, build, lane, rng.uniform(*speed_range), 60.0)
 
 
 def random_highway_v2(
@@ -220,13 +237,5 @@ def random_highway_v2(
             pop = concat_populations(pop, extra)
         return EmulatedTraffic(r, pop, dt=0.1, events=tuple(events))  # type: ignore[arg-type]
 
-    return Scenario(
-        id=f"random-highway-v2-seed{seed}",
-        description=f"random highway v2, {n_vehicles} road users around the subject, seed {seed}",
-        road=draw.road,
-        traffic=build,
-        lane_id=lane,
-        speed=speed,
-        station=V2_START,
-        duration=30.0,
-    )
+    description = f"random highway v2, {n_vehicles} road users around the subject, seed {seed}"
+    return _scenario("v2", seed, description, draw, build, lane, speed, V2_START)
