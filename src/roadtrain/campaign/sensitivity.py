@@ -114,7 +114,7 @@ def run_sensitivity(
         The summary (variants whose run failed are left out of it) and the errors of the
         failed runs by variant label.
     """
-    from roadtrain.parameter_sets.loader import save_combination
+    from roadtrain.parameter_sets.writer import save_combination
 
     chosen = _scheme(scheme)
     with tempfile.TemporaryDirectory(prefix="roadtrain-sensitivity-") as scratch:

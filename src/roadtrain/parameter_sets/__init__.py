@@ -9,14 +9,10 @@ True
 
 from __future__ import annotations
 
-from roadtrain.parameter_sets.loader import (
-    combination_to_dict,
-    load_combination,
-    parse_combination,
-    save_combination,
-)
+from roadtrain.parameter_sets.loader import load_combination, parse_combination
 from roadtrain.parameter_sets.registry import list_combinations, shipped_path
 from roadtrain.parameter_sets.schema import CombinationSpec, json_schema
+from roadtrain.parameter_sets.writer import combination_to_dict, save_combination
 
 __all__ = [
     "CombinationSpec",
