@@ -51,22 +51,22 @@ def _plain(value: Any) -> Any:
     return value
 
 
+def _fields(obj: Any, names: tuple[str, ...]) -> dict[str, Any]:
+    """``{name: plain value of obj.name}`` for ``names``, in that order."""
+    return {name: _plain(getattr(obj, name)) for name in names}
+
+
 def _roll_to_dict(roll: RollProperties) -> dict[str, Any]:
     """The YAML form of a unit's roll block."""
-    return {
-        "roll_inertia": _plain(roll.roll_inertia),
-        "roll_centre_height": _plain(roll.roll_centre_height),
-        "front_coupling_height": _plain(roll.front_coupling_height),
-        "axles": [
-            {
-                "roll_stiffness": _plain(a.roll_stiffness),
-                "roll_damping": _plain(a.roll_damping),
-                "unsprung_mass": _plain(a.unsprung_mass),
-                "unsprung_cog_height": _plain(a.unsprung_cog_height),
-            }
-            for a in roll.axles
-        ],
-    }
+    doc = _fields(roll, ("roll_inertia", "roll_centre_height", "front_coupling_height"))
+    axle_fields = ("roll_stiffness", "roll_damping", "unsprung_mass", "unsprung_cog_height")
+    doc["axles"] = [_fields(a, axle_fields) for a in roll.axles]
+    return doc
+
+
+_UNIT_FIELDS = (
+    "mass", "yaw_inertia", "cog_x", "cog_height", "body_front", "body_rear", "body_width"
+)
 
 
 def combination_to_dict(combination: Combination, *, description: str = "") -> dict[str, Any]:
@@ -95,14 +95,9 @@ def combination_to_dict(combination: Combination, *, description: str = "") -> d
     for i, unit in enumerate(combination.units):
         axles = []
         for k, axle in enumerate(unit.axles):
-            entry = {
-                "position": _plain(axle.position),
-                "track_width": _plain(axle.track_width),
-                "tyres": _plain(axle.tyres),
-                "steered": _plain(axle.steered),
-                "driven": _plain(axle.driven),
-                "group": _plain(axle.group),
-            }
+            entry = _fields(
+                axle, ("position", "track_width", "tyres", "steered", "driven", "group")
+            )
             if tyres[i, k] != default:
                 entry["tyre"] = tyres[i, k]
             axles.append(entry)
@@ -110,13 +105,7 @@ def combination_to_dict(combination: Combination, *, description: str = "") -> d
             {
                 "name": unit.name,
                 "kind": enum_token(unit.kind),
-                "mass": _plain(unit.mass),
-                "yaw_inertia": _plain(unit.yaw_inertia),
-                "cog_x": _plain(unit.cog_x),
-                "cog_height": _plain(unit.cog_height),
-                "body_front": _plain(unit.body_front),
-                "body_rear": _plain(unit.body_rear),
-                "body_width": _plain(unit.body_width),
+                **_fields(unit, _UNIT_FIELDS),
                 "axles": axles,
             }
         )
@@ -125,27 +114,21 @@ def combination_to_dict(combination: Combination, *, description: str = "") -> d
     doc["couplings"] = [
         {
             "kind": enum_token(c.kind),
-            "towing_x": _plain(c.towing_x),
-            "towed_x": _plain(c.towed_x),
-            "carries_vertical_load": _plain(c.carries_vertical_load),
+            **_fields(c, ("towing_x", "towed_x", "carries_vertical_load")),
         }
         for c in combination.couplings
     ]
     if combination.longitudinal is not None:
         lon = combination.longitudinal
         doc["longitudinal"] = {
-            "powertrain": {
-                f.name: _plain(getattr(lon.powertrain, f.name))
-                for f in dataclasses.fields(lon.powertrain)
-            },
+            "powertrain": _fields(
+                lon.powertrain, tuple(f.name for f in dataclasses.fields(lon.powertrain))
+            ),
             "brakes": {
                 "unit_brake_force": [_plain(v) for v in lon.brakes.unit_brake_force],
-                "response_time": _plain(lon.brakes.response_time),
-                "retarder_force": _plain(lon.brakes.retarder_force),
+                **_fields(lon.brakes, ("response_time", "retarder_force")),
             },
-            "rolling_resistance": _plain(lon.rolling_resistance),
-            "drag_area": _plain(lon.drag_area),
-            "air_density": _plain(lon.air_density),
+            **_fields(lon, ("rolling_resistance", "drag_area", "air_density")),
         }
     return doc
 
