@@ -190,6 +190,16 @@ def _localise_frame(params, px, py, guess):  # type: ignore[no-untyped-def]
     returning the sine and cosine of the road heading at the station it finds: ``(s, d,
     index, sin h_r, cos h_r)``. The road block's columns are addressed once (``bx``, ``by``:
     where the x and y columns start), not per sample read."""
+    s, d, i, _, sh, ch = _localise_heading(params, px, py, guess, math.nan, 0.0, 1.0)
+    return s, d, i, sh, ch
+
+
+@njit
+def _localise_heading(params, px, py, guess, h_prev, sh_prev, ch_prev):  # type: ignore[no-untyped-def]
+    """:func:`_localise_frame` that also returns the road heading ``h_r`` [rad] it found, and
+    takes the last one with its sine and cosine: when ``h_r`` is that same number (every
+    straight piece of road), they are reused instead of computed again (the same bits):
+    ``(s, d, index, h_r, sin h_r, cos h_r)``."""
     n = int(params[P_N])
     bx = int(params[P_ROAD]) + C_X * n
     by = int(params[P_ROAD]) + C_Y * n
@@ -225,10 +235,14 @@ def _localise_frame(params, px, py, guess):  # type: ignore[no-untyped-def]
     i_s, w_s = _locate(params, s_best)
     h = _interp_at_k(params, C_H, i_s, w_s)
     x0, y0 = _interp_at_k(params, C_X, i_s, w_s), _interp_at_k(params, C_Y, i_s, w_s)
-    sh = math.sin(h)
-    ch = math.cos(h)
+    if h == h_prev:
+        sh = sh_prev
+        ch = ch_prev
+    else:
+        sh = math.sin(h)
+        ch = math.cos(h)
     d = -(px - x0) * sh + (py - y0) * ch
-    return s_best, d, i, sh, ch
+    return s_best, d, i, h, sh, ch
 
 
 @njit
@@ -263,6 +277,10 @@ def _road_margins_of(  # type: ignore[no-untyped-def]
     n_t, n_u = poses.shape[1], poses.shape[2]
     nl = int(params[P_NL])
     guess = np.zeros(n_u, dtype=np.int64)
+    # each unit's last road heading and its sine and cosine (reused while it repeats)
+    h_last = np.full(n_u, math.nan)
+    sh_last = np.zeros(n_u)
+    ch_last = np.ones(n_u)
     lo = nl
     hi = -1
     for t in range(n_t):
@@ -284,11 +302,20 @@ def _road_margins_of(  # type: ignore[no-untyped-def]
             trig[0, c, t, u] = cp
             trig[1, c, t, u] = sp
             if t == 0:
-                guess[u] = _global_index(params, cx, cy)
+                if cx == start[u, 1] and cy == start[u, 2]:
+                    # the first candidate's start: its whole-road search, done once
+                    guess[u] = int(start[u, 0])
+                else:
+                    guess[u] = _global_index(params, cx, cy)
             # the road heading at s is the one _localise interpolates: its sine and cosine
             # are taken from there (the same numbers)
-            s, d, idx, sh, ch = _localise_frame(params, cx, cy, guess[u])
+            s, d, idx, h, sh, ch = _localise_heading(
+                params, cx, cy, guess[u], h_last[u], sh_last[u], ch_last[u]
+            )
             guess[u] = idx
+            h_last[u] = h
+            sh_last[u] = sh
+            ch_last[u] = ch
             if u == 0:
                 s_ref = s
             i, w = _sample_at(params, s)

@@ -20,6 +20,7 @@ from roadtrain.tsp import Situation, TrafficSituationPredictor, TSPConfig, forec
 from roadtrain.tsp.constraints import check
 from roadtrain.tsp.kernels import (
     _localise_frame,
+    _localise_heading,
     cost_terms,
     road_margins,
     road_margins_trig,
@@ -43,6 +44,27 @@ def test_localise_frame_is_the_driver_localisation_with_the_road_frame(a_double,
         assert got[:3] == want  # station, offset, sample: the same bits
         h = K._interp(params, K.C_H, want[0])
         assert got[3] == math.sin(h) and got[4] == math.cos(h)
+
+
+@pytest.mark.parametrize("seed", [0, 3])
+def test_localise_heading_reuses_the_last_headings_trig_only_when_it_is_the_same(a_double, seed):
+    """Points along a road (straight and curved pieces) localised in turn, each given the last
+    heading with its sine and cosine, equal the driver's localisation and the heading's sine and cosine."""
+    samples = RoadSamples.from_road(highway(3, seed=seed, length=1500.0))
+    params = TrafficSituationPredictor(a_double, samples).driver_row(samples, -2, ())
+    rng = np.random.default_rng(seed)
+    h_prev, sh_prev, ch_prev = math.nan, 0.0, 1.0
+    reused = 0
+    for s in np.sort(rng.uniform(0.0, 1500.0, 600)):
+        x, y = K._point(params, s, rng.uniform(-12.0, 3.0))
+        guess = int(round(s))
+        s_got, d, i, h, sh, ch = _localise_heading(params, x, y, guess, h_prev, sh_prev, ch_prev)
+        assert (s_got, d, i) == K._localise(params, x, y, guess)
+        assert h == K._interp(params, K.C_H, s_got)
+        assert sh == math.sin(h) and ch == math.cos(h)
+        reused += h == h_prev
+        h_prev, sh_prev, ch_prev = h, sh, ch
+    assert reused > 0  # the straight pieces repeat the heading
 
 
 def test_road_margins_trig_gives_the_headings_cos_and_sin(a_double, highway_3):
