@@ -49,7 +49,8 @@ def test_localise_frame_is_the_driver_localisation_with_the_road_frame(a_double,
 @pytest.mark.parametrize("seed", [0, 3])
 def test_localise_heading_reuses_the_last_headings_trig_only_when_it_is_the_same(a_double, seed):
     """Points along a road (straight and curved pieces) localised in turn, each given the last
-    heading with its sine and cosine, equal the driver's localisation and the heading's sine and cosine."""
+    heading with its sine and cosine, equal the driver's localisation, and the sine and cosine
+    returned are those of the heading found."""
     samples = RoadSamples.from_road(highway(3, seed=seed, length=1500.0))
     params = TrafficSituationPredictor(a_double, samples).driver_row(samples, -2, ())
     rng = np.random.default_rng(seed)
