@@ -176,7 +176,7 @@ def _bearing(ex, ey, c, sn, px, py):  # type: ignore[no-untyped-def]
     return math.atan2(-sn * dx + c * dy, c * dx + sn * dy)
 
 
-@njit(error_model="numpy")
+@njit(inline="always", error_model="numpy")
 def _far_angle(params, state, s_eye, ex, ey, c, sn, v):  # type: ignore[no-untyped-def]
     """Visual angle of the far point (preview point, or tangent point if asked and in view)."""
     near = params[P_NEAR]
@@ -222,7 +222,7 @@ def _lead(params, t, j):  # type: ignore[no-untyped-def]
     return s0 + v0 * t + 0.5 * a * t * t, v0 + a * t, a
 
 
-@njit(error_model="numpy")
+@njit(inline="always", error_model="numpy")
 def _switch(params, state, mode, s_near, v):  # type: ignore[no-untyped-def]
     """Apply mode ``mode``: move the lane targets and restart the reference shaping."""
     n_lanes = int(params[P_NL])
@@ -283,7 +283,7 @@ def _push(state, t, thn, thf):  # type: ignore[no-untyped-def]
     state[S_BUF + 2 * NBUF + head] = thf
 
 
-@njit(error_model="numpy")
+@njit(inline="always", error_model="numpy")
 def _nearest_lane(params, s, d):  # type: ignore[no-untyped-def]
     best = math.inf
     lane = 0
@@ -296,7 +296,7 @@ def _nearest_lane(params, s, d):  # type: ignore[no-untyped-def]
     return lane
 
 
-@njit(error_model="numpy")
+@njit(inline="always", error_model="numpy")
 def _acceleration_demand(params, state, t, s_front, v, lane_now):  # type: ignore[no-untyped-def]
     """Desired acceleration [m/s^2] and the jerk limit that applies [m/s^3]."""
     if int(state[S_MODE]) == M_EMERGENCY:
@@ -386,6 +386,11 @@ def _following_demand(params, state, t, s_front, v, lane_now):  # type: ignore[n
     return a_des, jerk
 
 
+# driver_update's callees that LLVM leaves out of line (_global_index, _localise, _switch,
+# _far_angle, _nearest_lane, _acceleration_demand) are inlined by numba (inline="always"): an
+# out-of-line call keeps its status check, an exception exit that does not release the
+# arguments, so numba's reference-count pruning keeps an atomic increment and decrement of x,
+# params and state on every step (~5 % of the candidate kernel). Inlined, there are none.
 @njit(error_model="numpy")
 def driver_update(t, x, params, state):  # type: ignore[no-untyped-def]
     """Advance the driver by one output step (see the module docstring)."""

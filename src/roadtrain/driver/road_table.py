@@ -106,7 +106,7 @@ def _dist2(params, k, px, py):  # type: ignore[no-untyped-def]
     return (_col(params, C_X, k) - px) ** 2 + (_col(params, C_Y, k) - py) ** 2
 
 
-@njit(error_model="numpy")
+@njit(inline="always", error_model="numpy")
 def _localise(params, px, py, guess):  # type: ignore[no-untyped-def]
     """Station, left offset and nearest sample index of ``(px, py)``; local search from guess."""
     n = int(params[P_N])
@@ -143,7 +143,7 @@ def _localise(params, px, py, guess):  # type: ignore[no-untyped-def]
     return s_best, d, i
 
 
-@njit(error_model="numpy")
+@njit(inline="always", error_model="numpy")
 def _global_index(params, px, py):  # type: ignore[no-untyped-def]
     n = int(params[P_N])
     best = math.inf
