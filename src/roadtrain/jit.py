@@ -74,8 +74,15 @@ def configure_numba() -> None:
       numba's own for targets without strings ("cannot assign slice from input of different
       size"); the check itself, and the ``ValueError``, are unchanged.
     * the generated modules unliteral the arguments of calls between compiled functions (see
-      :func:`_one_compilation_per_type`).
+      :func:`_one_compilation_per_type`);
+    * numba's OpenMP threads wait passively (``OMP_WAIT_POLICY=passive``, unless the
+      environment sets it): by default they spin after every parallel region, and on a machine
+      whose cores are shared (2 cores, other processes) the spinning threads take the cores
+      from the thread doing the work: a threaded TSP cycle measured ~21 ms instead of ~2 ms,
+      and serial cycles in the same process slowed too (``benchmarks/bench_tsp.py``). Set
+      before the first parallel kernel loads the OpenMP runtime, which reads it once.
     """
+    os.environ.setdefault("OMP_WAIT_POLICY", "passive")
     import numba.np.arrayobj as arrayobj
     from numba.extending import overload
 
