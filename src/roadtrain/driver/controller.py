@@ -255,7 +255,7 @@ def offtracking_coefficients(model: VehicleModel | System) -> tuple[float, float
     return c0, c2
 
 
-@njit
+@njit(error_model="numpy")  # the inlined _localise: numpy division
 def _frenet_track(params, xs, ys):  # type: ignore[no-untyped-def]
     n = xs.shape[0]
     s = np.empty(n)

@@ -194,7 +194,7 @@ def _localise_frame(params, px, py, guess):  # type: ignore[no-untyped-def]
     return s, d, i, sh, ch
 
 
-@njit
+@njit(inline="always", error_model="numpy")
 def _localise_heading(params, px, py, guess, h_prev, sh_prev, ch_prev):  # type: ignore[no-untyped-def]
     """:func:`_localise_frame` that also returns the road heading ``h_r`` [rad] it found, and
     takes the last one with its sine and cosine: when ``h_r`` is that same number (every
@@ -267,7 +267,7 @@ def _axles_by_unit(box_geo, axle_geo):  # type: ignore[no-untyped-def]
     return first, ax_off, ax_half
 
 
-@njit
+@njit(error_model="numpy")
 def _road_margins_of(  # type: ignore[no-untyped-def]
     c, params, poses, box_geo, first, ax_off, ax_half, target_final, start, boxes, trig, road,
     corridor,
@@ -439,7 +439,7 @@ def margins_and_terms(  # type: ignore[no-untyped-def]
         _cost_terms_of(c, xs, nq, units_out, 7, values, gaps, limits[6], terms, violated)
 
 
-@njit
+@njit(error_model="numpy")  # the inlined _localise: numpy division
 def unit_frenet(params, boxes, frenet):  # type: ignore[no-untyped-def]
     """Fill ``frenet (C, T, U, 3)`` with each unit box centre's station [m], left offset [m]
     and heading relative to the road [rad] on the road block of ``params``, from ``boxes

@@ -60,7 +60,7 @@ FloatArray = NDArray[np.float64]
 V_MIN = 1.0
 
 
-@njit
+@njit(error_model="numpy")  # the inlined _localise: numpy division
 def _extent(params, x, y, heading, length, width, guess):  # type: ignore[no-untyped-def]
     """``(s_lo, s_hi, d_lo, d_hi, index)`` of the body box centred at ``(x, y)`` in the road
     frame of ``params`` (the box rotated by its heading relative to the road)."""
