@@ -94,8 +94,8 @@ def compose_stage(
     pieces: list[Any],
 ) -> dict[str, Any]:
     """``MX`` stage functions with the signatures of :class:`StageFunctions`' ``eval``,
-    ``gradient``, ``jacobian``, ``gauss_newton``, ``rti``, ``term_eval`` and
-    ``term_jacobian`` from the (compiled) ``pieces`` (order of :data:`PIECES`).
+    ``cost_eval``, ``constraint_eval``, ``gradient``, ``jacobian``, ``gauss_newton``, ``rti``,
+    ``term_eval`` and ``term_jacobian`` from the (compiled) ``pieces`` (order of :data:`PIECES`).
 
     ``sparsities``: the ``SX`` stage's ``jac``, ``gn`` and ``term_jac`` sparsity patterns (the
     outputs are their nonzeros in storage order).
@@ -223,6 +223,8 @@ def compose_stage(
     gn_nz = _pick(gn, sparsities["gn"])
     out = {
         "eval": ca.Function("stage", [a, q], [cost_value, g_value]),
+        "cost_eval": ca.Function("stage_cost", [a, q], [cost_value]),
+        "constraint_eval": ca.Function("stage_g", [a, q], [g_value]),
         "gradient": ca.Function("stage_grad", [a, q], [cost, grad]),
         "jacobian": ca.Function("stage_jac", [a, q], [g, jac_nz]),
         "gauss_newton": ca.Function("stage_gn", [a, q], [gn_nz]),

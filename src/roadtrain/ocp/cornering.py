@@ -353,6 +353,10 @@ class CorneringProblem:
             # (module docstring: same iterates, ~20 % less time per warm step)
             "mumps_permuting_scaling": 0,
             "mumps_scaling": 0,
+            # the gradient-based scaling leaves this scaled NLP as it is (every gradient under
+            # nlp_scaling_max_gradient = 100: same iterates bit for bit, tested) but costs a
+            # gradient and a constraint Jacobian per solve
+            "nlp_scaling_method": "none",
         }
 
     def _warm(self) -> Any:

@@ -169,6 +169,11 @@ class StageFunctions:
         self.hess_sparsity = hess.sparsity()
         self.gn_sparsity = gn.sparsity()
         self.eval = ca.Function("stage", [a, q], [cost, g])
+        # the cost and the constraints apart: IPOPT asks for f and g in separate calls, and a
+        # call of ``eval`` for one of them runs the whole stage (RK4 and the lane projection
+        # for the cost alone)
+        self.cost_eval = ca.Function("stage_cost", [a, q], [cost])
+        self.constraint_eval = ca.Function("stage_g", [a, q], [g])
         self.gradient = ca.Function("stage_grad", [a, q], [cost, grad])
         self.jacobian = ca.Function("stage_jac", [a, q], [g, _nonzeros(jac)])
         self.hessian = ca.Function("stage_hess", [a, q, sigma, lam], [_nonzeros(hess)])
@@ -202,7 +207,16 @@ class StageFunctions:
             self._compile()
 
     #: The functions :meth:`_compile` replaces (the exact Hessians stay ``SX``).
-    COMPILED = ("eval", "gradient", "jacobian", "gauss_newton", "term_eval", "term_jacobian")
+    COMPILED = (
+        "eval",
+        "cost_eval",
+        "constraint_eval",
+        "gradient",
+        "jacobian",
+        "gauss_newton",
+        "term_eval",
+        "term_jacobian",
+    )
 
     def _compile(self) -> None:
         """Replace :attr:`COMPILED` (and :attr:`rti`) by ``MX`` compositions of four small
@@ -281,8 +295,9 @@ class StructuredNlp:
         st = stages
         a = ca.reshape(x[[int(i) for i in lay.stage_vars.ravel(order="F")]], st.na, n)
         b = x[[int(i) for i in lay.term_vars]]
-        ev = _map(st.eval, n, threads)
-        cost, gs = ev(a, stage_q)
+        # f and g from separate maps (IPOPT evaluates them in separate calls)
+        cost = _map(st.cost_eval, n, threads)(a, stage_q)
+        gs = _map(st.constraint_eval, n, threads)(a, stage_q)
         gt = st.term_eval(b, term_q)
         nz = st.nz
         self.f = ca.sum2(cost)

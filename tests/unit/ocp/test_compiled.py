@@ -101,6 +101,8 @@ def test_forced_fallback_solves_through_the_sx_stages(monkeypatch) -> None:  # t
 
 STAGE_FUNCTIONS = (
     "eval",
+    "cost_eval",
+    "constraint_eval",
     "gradient",
     "jacobian",
     "gauss_newton",

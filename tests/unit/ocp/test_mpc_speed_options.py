@@ -2,8 +2,10 @@
 
 Independent figures: the serial evaluation and IPOPT with MUMPS' default scaling. Threaded stage
 maps must give the closed-loop drive bit for bit; the warm-start solver without MUMPS scaling
-must reach the same optimum (to 1e-9 in the scaled variables) in the same iterations as the same
-solver with MUMPS' permuting scaling and scaling switched back on.
+and without IPOPT's gradient-based NLP scaling must reach the same optimum (to 1e-9 in the scaled
+variables) in the same iterations as the same solver with both scalings switched back on. The
+cost-only and constraint-only stage functions (IPOPT's separate ``f`` and ``g`` calls) must give
+the whole stage's values bit for bit, interpreted and compiled.
 """
 
 from __future__ import annotations
@@ -69,8 +71,9 @@ def test_warm_solver_without_mumps_scaling_reaches_the_same_optimum() -> None:
     assert len(captured) >= 4
     ours = pb._warm()
     ipopt = pb.warm_ipopt_options()
-    assert ipopt["mumps_scaling"] == 0
-    del ipopt["mumps_permuting_scaling"], ipopt["mumps_scaling"]  # MUMPS' defaults
+    assert ipopt["mumps_scaling"] == 0 and ipopt["nlp_scaling_method"] == "none"
+    # MUMPS' and IPOPT's default scalings
+    del ipopt["mumps_permuting_scaling"], ipopt["mumps_scaling"], ipopt["nlp_scaling_method"]
     reference = ca.nlpsol("reference", "ipopt", pb._nlp, {**pb._solver_options, "ipopt": ipopt})
     for kw in captured:
         weights, x0, p, bounds = pb.nlp_inputs(
@@ -90,3 +93,34 @@ def test_warm_solver_without_mumps_scaling_reaches_the_same_optimum() -> None:
         (x_ours, it_ours), (x_ref, it_ref) = results
         assert it_ours == it_ref
         assert np.max(np.abs(x_ours - x_ref)) < 1e-9
+
+
+@pytest.mark.parametrize("compiled", [False, True])
+def test_separate_cost_and_constraint_functions_equal_the_stage(compiled: bool) -> None:
+    from roadtrain.ocp import CorneringOptions, CorneringProblem, thesis_curve
+
+    model = OneTrackModel(load_combination("a_double_6x4"))
+    options = CorneringOptions(start=80.0, length=40.0, intervals=4, substeps=1)
+    pb = CorneringProblem(model, thesis_curve(), options, compiled=compiled)
+    st = pb.nlp.stages
+    if compiled and not st.compiled:
+        pytest.skip("no C compiler")
+    rng = np.random.default_rng(3)
+    x = pb.initial_guess() + 0.05 * rng.standard_normal(pb.nx)
+    p = np.concatenate(
+        [
+            np.array([0.3, 0.7, 1.1, 1e-2, 1e-3, 0.5, 0.2]),
+            pb.road_parameters,
+            15.0 + rng.random(options.intervals + 1),
+        ]
+    )
+    stage = ca.Function("stage", [pb.nlp.x, pb.nlp.p], [pb.nlp.a, pb.nlp.stage_q])
+    a, q = stage(x, p)
+    for k in range(options.intervals):
+        cost, g = st.eval(a[:, k], q[:, k])
+        assert float(st.cost_eval(a[:, k], q[:, k])) == float(cost)
+        assert np.array_equal(np.asarray(st.constraint_eval(a[:, k], q[:, k])), np.asarray(g))
+    # the NLP's f and g: the sum of the stage costs, the stacked constraints
+    f = ca.Function("f", [pb.nlp.x, pb.nlp.p], [pb.nlp.f])
+    whole = np.asarray(st.eval.map(options.intervals)(a, q)[0]).ravel()
+    assert float(f(x, p)) == pytest.approx(float(np.sum(whole)), rel=1e-15)
