@@ -128,8 +128,11 @@ def compose_stage(
 
     # RK4 with its forward sensitivity
     h = ds / substeps
-    zk, sk = z0, ca.MX(ca.DM(p0[:nz]))
-    dw = ca.DM(p0[nz:])
+    # (the constant maps as sparse matrices: a dense DM stores its zeros, and every product
+    # with it would run over them: 1.6x the stage's Jacobian arithmetic)
+    p0_s, p1_s = _sparse(p0), _sparse(p1)
+    zk, sk = z0, ca.MX(_sparse(p0[:nz]))
+    dw = _sparse(p0[nz:])
     uk = 0.0
     for _ in range(substeps):
         k1, j1 = rhs(zk, w, uk, cd0)
@@ -145,7 +148,7 @@ def compose_stage(
         uk = uk + 1.0 / substeps
     inv_sz = ca.DM(1.0 / sz)
     defect = (zk - z1) * inv_sz
-    j_defect = ca.mtimes(ca.diag(inv_sz), sk - ca.DM(p1[:nz]))
+    j_defect = ca.mtimes(ca.diag(inv_sz), sk - _sparse(p1[:nz]))
 
     def path(zn: Any, wn: Any, cd: Any, cp: Any) -> tuple[Any, Any]:
         """Path constraints at a node and their Jacobian with respect to ``[z, w]``."""
@@ -170,7 +173,7 @@ def compose_stage(
 
     path0, jp0 = path(z0, w, cd0, cp0)
     g = ca.vertcat(defect, path0)
-    j_g = ca.vertcat(j_defect, ca.mtimes(jp0, ca.DM(p0)))
+    j_g = ca.vertcat(j_defect, ca.mtimes(jp0, p0_s))
 
     # trapezoidal cost from the roots of the integrands
     group = np.zeros((len(ROOT_SIZES), sum(ROOT_SIZES)))
@@ -199,9 +202,9 @@ def compose_stage(
     # Gauss-Newton block (as StageFunctions: sqrt of each weight apart from sqrt(dt / 2))
     wr = ca.mtimes(gm_.T, ca.sqrt(wi))
     root_dt = ca.sqrt(0.5 * ca.fmax(dt, 1e-6))
-    d_root = ca.if_else(dt > 1e-6, 0.25 / root_dt, 0.0) * ca.DM(ddt).T
-    jres0 = ca.repmat(wr, 1, na) * (root_dt * ca.mtimes(jr0, ca.DM(p0)) + ca.mtimes(r0, d_root))
-    jres1 = ca.repmat(wr, 1, na) * (root_dt * ca.mtimes(jr1, ca.DM(p1)) + ca.mtimes(r1, d_root))
+    d_root = ca.if_else(dt > 1e-6, 0.25 / root_dt, 0.0) * _sparse(ddt[None, :])
+    jres0 = ca.repmat(wr, 1, na) * (root_dt * ca.mtimes(jr0, p0_s) + ca.mtimes(r0, d_root))
+    jres1 = ca.repmat(wr, 1, na) * (root_dt * ca.mtimes(jr1, p1_s) + ca.mtimes(r1, d_root))
     jres = ca.vertcat(jres0, jres1)
     gn = 2.0 * ca.mtimes(jres.T, jres)
 
@@ -242,6 +245,17 @@ def compose_stage(
         "term_jac", [b, qt], [path_t, _pick(jt, sparsities["term_jac"])]
     )
     return out
+
+
+def _sparse(m: np.ndarray) -> Any:
+    """The constant matrix ``m`` as a ``DM`` holding its nonzero entries only."""
+    import casadi as ca
+
+    cols, rows = np.nonzero(m.T)  # column-major, the order of a DM's nonzeros
+    pattern = ca.Sparsity.triplet(
+        m.shape[0], m.shape[1], [int(r) for r in rows], [int(c) for c in cols]
+    )
+    return ca.DM(pattern, [float(v) for v in m[rows, cols]])
 
 
 def _pick(dense: Any, sparsity: Any) -> Any:
