@@ -4,7 +4,7 @@ Compiling a whole stage (:class:`roadtrain.ocp.structured.StageFunctions`: RK4 o
 equations, the path constraints and every derivative in one ``SX`` graph) takes minutes of C
 compilation. Here only four small functions of the unscaled node state ``z`` and control ``w``
 (``y = [z, w]``) are generated and compiled (:func:`roadtrain.ocp.compiled.compile_functions`),
-each with its dense Jacobian with respect to ``y``:
+each with its Jacobian with respect to ``y`` (structurally sparse):
 
 * ``ocp_rhs``: the spatial right-hand side ``f = dz/ds`` (:attr:`SpatialModel.dynamics`);
 * ``ocp_node``: the points in the node's tangent frame, the friction usage per axle and the last
@@ -71,12 +71,15 @@ class StagePieces:
         right, left = node_lane(cp, sigma)
         margins = ca.vertcat(d - right, left - d)
         jl = ca.jacobian(margins, ca.vertcat(px, py))
+        # the Jacobians keep their structural sparsity (A-double: 52 % of the right-hand side's
+        # entries, 24 % of the node values', 41 % of the roots'), so the products of the
+        # composition run over their nonzeros only
         self.functions = [
-            ca.Function("ocp_rhs", [z, w, u, cd], [f, ca.densify(ca.jacobian(f, y))]),
-            ca.Function("ocp_node", [z, w, cd, cp], [node, ca.densify(ca.jacobian(node, y))]),
+            ca.Function("ocp_rhs", [z, w, u, cd], [f, ca.jacobian(f, y)]),
+            ca.Function("ocp_node", [z, w, cd, cp], [node, ca.jacobian(node, y)]),
             # gradient as [dr/dpx, dr/dpy, dl/dpx, dl/dpy]
             ca.Function("ocp_lane", [cp, px, py], [margins, ca.densify(ca.vec(jl.T))]),
-            ca.Function("ocp_roots", [z, w, cd, cp, v], [roots, ca.densify(ca.jacobian(roots, y))]),
+            ca.Function("ocp_roots", [z, w, cd, cp, v], [roots, ca.jacobian(roots, y)]),
             # values only (the stage value and the line searches need no Jacobians)
             ca.Function("ocp_rhs_value", [z, w, u, cd], [f]),
             ca.Function("ocp_node_value", [z, w, cd, cp], [node]),
