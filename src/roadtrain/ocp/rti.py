@@ -109,13 +109,39 @@ def _qp_options(solver: QpSolver) -> dict[str, Any]:
     return {"print_iter": False, "print_header": False, "error_on_fail": False}
 
 
+def condensed_rows(
+    problem: CorneringProblem,
+    lbx: np.ndarray,
+    ubx: np.ndarray,
+    lbg: np.ndarray,
+    ubg: np.ndarray,
+) -> np.ndarray:
+    """Indices of the condensed QP's general constraints (the path constraints of every node,
+    then the state bounds of nodes 1..N) with at least one finite bound. A row with two infinite
+    bounds constrains nothing; the A-double's MPC has 132 of them in 1026 (the states other than
+    speed, steer angle and acceleration request)."""
+    nz, n = problem.spatial.nz, problem.options.intervals
+    nzv = nz * (n + 1)
+    path = slice(nz * n, None)
+    lower = np.concatenate([np.asarray(lbg)[path], np.asarray(lbx)[nz:nzv]])
+    upper = np.concatenate([np.asarray(ubg)[path], np.asarray(ubx)[nz:nzv]])
+    return np.flatnonzero(np.isfinite(lower) | np.isfinite(upper))
+
+
 def condensed_qp(
-    problem: CorneringProblem, x: Any, lbx: Any, ubx: Any, lbg: Any, ubg: Any
+    problem: CorneringProblem,
+    x: Any,
+    lbx: Any,
+    ubx: Any,
+    lbg: Any,
+    ubg: Any,
+    rows: np.ndarray | None = None,
 ) -> tuple[dict[str, Any], Any, Any]:
     """The QP of one real-time iteration with the states eliminated (module docstring).
 
-    Returns the ``conic`` arguments in the step of the controls ``dw`` (scaled) and ``(T, t)``
-    with ``dx = T dw + t`` (``MX``).
+    ``rows``: the general constraints kept (:func:`condensed_rows`; ``None``: all). Returns the
+    ``conic`` arguments in the step of the controls ``dw`` (scaled) and ``(T, t)`` with
+    ``dx = T dw + t`` (``MX``).
     """
     import casadi as ca
 
@@ -127,15 +153,15 @@ def condensed_qp(
     tz, vz = ca.MX(nz, nu), lbx[:nz] - x[:nz]  # dz_0: the initial-state bound
     blocks, offsets = [tz], [vz]
     for k in range(n):
-        rows = list(range(k * nz, (k + 1) * nz))
-        a = jac[rows, list(range(k * nz, (k + 1) * nz))]
-        b = jac[rows, list(range(nzv + k * nw, nzv + (k + 1) * nw))]
+        defect = list(range(k * nz, (k + 1) * nz))
+        a = jac[defect, list(range(k * nz, (k + 1) * nz))]
+        b = jac[defect, list(range(nzv + k * nw, nzv + (k + 1) * nw))]
         select = ca.DM(
             ca.Sparsity.triplet(nw, nu, list(range(nw)), list(range(k * nw, (k + 1) * nw))), 1.0
         )
         # (d defect_k / d z_{k+1} = -I in the scaled variables)
         tz = ca.mtimes(a, tz) + ca.mtimes(b, select)
-        vz = g[rows] + ca.mtimes(a, vz)
+        vz = g[defect] + ca.mtimes(a, vz)
         blocks.append(tz)
         offsets.append(vz)
     t_mat = ca.vertcat(*blocks, ca.DM.eye(nu))
@@ -146,12 +172,17 @@ def condensed_qp(
     j_path = jac[path, :]
     a_c = ca.vertcat(ca.mtimes(j_path, t_mat), ca.vertcat(*blocks[1:]))
     c = ca.vertcat(ca.mtimes(j_path, t_vec) + g[path], ca.vertcat(*offsets[1:]))
+    lba = ca.vertcat(lbg[path], lbx[nz:nzv] - x[nz:nzv]) - c
+    uba = ca.vertcat(ubg[path], ubx[nz:nzv] - x[nz:nzv]) - c
+    if rows is not None:
+        keep = [int(i) for i in rows]
+        a_c, lba, uba = a_c[keep, :], lba[keep], uba[keep]
     args = {
         "h": ca.densify(0.5 * (h_c + h_c.T)),
         "g": g_c,
         "a": ca.densify(a_c),
-        "lba": ca.vertcat(lbg[path], lbx[nz:nzv] - x[nz:nzv]) - c,
-        "uba": ca.vertcat(ubg[path], ubx[nz:nzv] - x[nz:nzv]) - c,
+        "lba": lba,
+        "uba": uba,
         "lbx": lbx[nzv:] - x[nzv:],
         "ubx": ubx[nzv:] - x[nzv:],
     }
@@ -170,7 +201,6 @@ class RealTimeIteration:
     """
 
     def __init__(self, problem: CorneringProblem, qp_solver: QpSolver = QpSolver.QPOASES) -> None:
-        import casadi as ca
 
         if not isinstance(problem, CorneringProblem) or not problem.structured:
             raise RoadtrainValidationError(
@@ -180,13 +210,25 @@ class RealTimeIteration:
             raise RoadtrainValidationError("qp_solver", qp_solver, "must be a QpSolver")
         self.problem = problem
         self.qp_solver = qp_solver
+        #: the condensed QP's kept general constraints (:func:`condensed_rows`), from the
+        #: default limits' bounds; a step whose bounds are finite elsewhere rebuilds the QP
+        self.rows: np.ndarray | None = None
+        if qp_solver is QpSolver.QPOASES:
+            self.rows = condensed_rows(problem, **problem._bounds(Limits()))
+        self._build()
+
+    def _build(self) -> None:
+        """The step function (linearisation, condensing, QP) for :attr:`rows`."""
+        import casadi as ca
+
+        problem, qp_solver = self.problem, self.qp_solver
         nlp = problem.nlp
         lay = nlp.layout
         x, p = nlp.x, nlp.p
         lbx, ubx = ca.MX.sym("lbx", lay.nx), ca.MX.sym("ubx", lay.nx)
         lbg, ubg = ca.MX.sym("lbg", lay.ng), ca.MX.sym("ubg", lay.ng)
         if qp_solver is QpSolver.QPOASES:
-            args, t_mat, t_vec = condensed_qp(problem, x, lbx, ubx, lbg, ubg)
+            args, t_mat, t_vec = condensed_qp(problem, x, lbx, ubx, lbg, ubg, self.rows)
             with c_stdout_silenced():  # qpOASES' banner (module docstring)
                 self.qp = ca.conic(
                     "rti_qp",
@@ -247,6 +289,11 @@ class RealTimeIteration:
                 "free entries",
                 "the condensed QP eliminates the states from a fixed initial state",
             )
+        if self.rows is not None:
+            rows = condensed_rows(pb, **bounds)
+            if not np.array_equal(rows, self.rows):
+                self.rows = rows
+                self._build()
         started, cpu = time.perf_counter(), time.process_time()
         # the QP's memory (and qpOASES' banner) is made on the first call
         quiet = c_stdout_silenced() if self._first_call else contextlib.nullcontext()

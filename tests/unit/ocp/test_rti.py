@@ -108,3 +108,40 @@ def test_rti_mpc_keeps_every_unit_in_the_lane(plant: Plant) -> None:
     assert m.lane_clearance > -0.05  # every axle and body corner of the two-track plant
     assert m.max_lateral_acceleration[-1] <= 2.94 * 1.03
     assert m.mean_speed > 10.0
+
+
+def test_condensed_qp_without_unbounded_rows_takes_the_same_step() -> None:
+    """Rows with two infinite bounds constrain nothing: the QP without them (the default) takes
+    the step of the QP with every row, on a step perturbed by 0.2 m off the plan."""
+    from roadtrain.ocp.cornering import Limits
+    from roadtrain.ocp.rti import RealTimeIteration, condensed_rows
+
+    model = OneTrackModel(load_combination("a_double_6x4"))
+    settings = MpcSettings(cruise_speed=19.44, intervals=12, substeps=1, solver=MpcSolver.RTI)
+    gen = MpcTrajectoryGenerator(model, county_road(0), settings)
+    assert gen.rti is not None
+    s, z = 40.0, gen.problem.spatial.straight_guess(np.array([40.0]), 19.44)[:, 0]
+    plan = gen.plan(s, z)  # IPOPT (the first plan of a run)
+    pb = gen.problem
+    bounds = pb._bounds(Limits())
+    rows = condensed_rows(pb, **bounds)
+    n_all = pb.spatial.n_path * (pb.options.intervals + 1) + pb.spatial.nz * pb.options.intervals
+    assert rows.size < n_all  # the A-double: 894 of 1026
+    full = RealTimeIteration(pb)
+    full.rows = None
+    full._build()
+    z_off = z.copy()
+    z_off[pb.spatial.i_n] += 0.2
+    steps = []
+    for rti in (gen.rti, full):
+        step = rti.step(
+            settings.weights(),
+            guess=plan,
+            start=s,
+            start_state=z_off,
+            speed_reference=np.full(pb.options.intervals + 1, 19.44),
+        )
+        steps.append(pb._pack(step.states, step.controls))
+    assert np.max(np.abs(steps[1] - pb._pack(plan.states, plan.controls))) > 1e-3  # a real step
+    assert gen.rti.rows is not None and gen.rti.rows.size == rows.size
+    np.testing.assert_allclose(steps[0], steps[1], rtol=0.0, atol=1e-9)
