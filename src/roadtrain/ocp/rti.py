@@ -20,7 +20,8 @@ on the sparse QP in all variables; or qpOASES (dense active set) on the *condens
 (:func:`condensed_qp`): the linearised shooting defects ``dz_{k+1} = A_k dz_k + B_k dw_k + c_k``
 (``dz_0`` fixed by the initial-state bound) eliminate the states, ``dx = T dw + t``, leaving
 ``nw N`` unknowns (24 for 12 intervals) with ``H_c = T^T H T``, ``g_c = T^T (H t + grad f)``
-and the path and state bounds as dense general constraints. The elimination is exact, so both
+and the path and state bounds as dense general constraints (those with a finite bound:
+:func:`condensed_rows`). The elimination is exact, so both
 forms have the same solution; the condensed one is solved to the active-set's precision (the
 sparse OSQP stops at its ADMM tolerance) and ~10x faster. HPIPM is not offered: its CasADi
 interface detects the stage structure from the variable order (``x_0, u_0, x_1, ...``), and
