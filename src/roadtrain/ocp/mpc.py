@@ -26,6 +26,7 @@ per-axle force demands (split equally between each axle's wheels).
 
 from __future__ import annotations
 
+import dataclasses
 import enum
 from dataclasses import dataclass, field
 from typing import Any
@@ -247,6 +248,7 @@ class MpcTrajectoryGenerator:
             TwoTrackModel(model.combination) if st.plant is Plant.TWO_TRACK else model
         )
         self.road = road
+        self._shoot = self.problem.spatial.shooting(st.substeps)
         grid = np.arange(0.0, road.length + 1.0, 1.0)
         self._grid = grid
         self._vref = speed_profile(
@@ -283,6 +285,8 @@ class MpcTrajectoryGenerator:
         offsets = np.linspace(0.0, pb.length, pb.options.intervals + 1)
         vref = self.reference_speed(start + offsets)
         shifted = None if guess is None else _shift(guess, start, offsets, pb.spatial.n_path)
+        if shifted is not None and guess is not None:
+            shifted = self._extend(shifted, float(guess.station[-1]))
         if self.rti is not None and shifted is not None:
             return self.rti.step(
                 self.settings.weights(),
@@ -302,6 +306,25 @@ class MpcTrajectoryGenerator:
             speed_reference=vref,
             multipliers=shifted.multipliers if warm and shifted is not None else None,
         )
+
+    def _extend(self, shifted: CorneringSolution, end: float) -> CorneringSolution:
+        """The shifted plan's nodes beyond the previous plan's ``end`` [m] integrated from the
+        node before them (the planning RK4, the control held), instead of the previous plan's
+        last node held: a held offset and heading error are far from the dynamics where the
+        road curves, and the last interval's defect was then the start point's largest
+        infeasibility (0.17-0.59, scaled, on county road 0's curve entries)."""
+        pb = self.problem
+        beyond = [int(i) for i in np.flatnonzero(shifted.station > end + 1e-9) if i > 0]
+        if not beyond:
+            return shifted
+        states = shifted.states.copy()
+        ds = pb.length / pb.options.intervals
+        for i in beyond:
+            cd = pb.frame.interval_coefficients(shifted.station[i - 1 : i], ds)[0]
+            states[:, i] = np.asarray(
+                self._shoot(states[:, i - 1], shifted.controls[:, i - 1], cd, ds)
+            ).ravel()
+        return dataclasses.replace(shifted, states=states)
 
     def run(self, *, start: float = 0.0, length: float = 300.0) -> MpcRun:
         """Drive ``length`` [m] of road closed loop from ``start`` on the lane centre."""
