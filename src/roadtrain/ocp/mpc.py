@@ -309,22 +309,34 @@ class MpcTrajectoryGenerator:
 
     def _extend(self, shifted: CorneringSolution, end: float) -> CorneringSolution:
         """The shifted plan's nodes beyond the previous plan's ``end`` [m] integrated from the
-        node before them (the planning RK4, the control held), instead of the previous plan's
-        last node held: a held offset and heading error are far from the dynamics where the
-        road curves, and the last interval's defect was then the start point's largest
-        infeasibility (0.17-0.59, scaled, on county road 0's curve entries)."""
+        node before them with the planning RK4, instead of the previous plan's last node held:
+        a held offset and heading error are far from the dynamics where the road curves, and
+        the last interval's defect was then the start point's largest infeasibility (0.17-0.59,
+        scaled, on county road 0's curve entries). The interval's control is the jerk request
+        held and the steer rate (within its limit) that reaches the road's kinematic steer
+        angle ``kappa l`` at the node."""
         pb = self.problem
         beyond = [int(i) for i in np.flatnonzero(shifted.station > end + 1e-9) if i > 0]
         if not beyond:
             return shifted
         states = shifted.states.copy()
+        controls = shifted.controls.copy()
+        sp = pb.spatial
         ds = pb.length / pb.options.intervals
         for i in beyond:
             cd = pb.frame.interval_coefficients(shifted.station[i - 1 : i], ds)[0]
+            # steer towards the road's kinematic steer angle at the node (limited rate)
+            target = float(pb.frame.curvature(shifted.station[i : i + 1])[0]) * (
+                sp.kinematic_wheelbase
+            )
+            dt = ds / max(float(states[sp.i_vx, i - 1]), 1.0)
+            rate = (target - float(states[sp.i_steer, i - 1])) / dt
+            limit = self.limits.max_steer_rate
+            controls[0, i - 1] = min(max(rate, -limit), limit)
             states[:, i] = np.asarray(
-                self._shoot(states[:, i - 1], shifted.controls[:, i - 1], cd, ds)
+                self._shoot(states[:, i - 1], controls[:, i - 1], cd, ds)
             ).ravel()
-        return dataclasses.replace(shifted, states=states)
+        return dataclasses.replace(shifted, states=states, controls=controls)
 
     def run(self, *, start: float = 0.0, length: float = 300.0) -> MpcRun:
         """Drive ``length`` [m] of road closed loop from ``start`` on the lane centre."""
