@@ -4,7 +4,7 @@ Compiling a whole stage (:class:`roadtrain.ocp.structured.StageFunctions`: RK4 o
 equations, the path constraints and every derivative in one ``SX`` graph) takes minutes of C
 compilation. Here only four small functions of the unscaled node state ``z`` and control ``w``
 (``y = [z, w]``) are generated and compiled (:func:`roadtrain.ocp.compiled.compile_functions`),
-each with its dense Jacobian with respect to ``y``:
+each with its Jacobian with respect to ``y`` (structurally sparse):
 
 * ``ocp_rhs``: the spatial right-hand side ``f = dz/ds`` (:attr:`SpatialModel.dynamics`);
 * ``ocp_node``: the points in the node's tangent frame, the friction usage per axle and the last
@@ -71,12 +71,15 @@ class StagePieces:
         right, left = node_lane(cp, sigma)
         margins = ca.vertcat(d - right, left - d)
         jl = ca.jacobian(margins, ca.vertcat(px, py))
+        # the Jacobians keep their structural sparsity (A-double: 52 % of the right-hand side's
+        # entries, 24 % of the node values', 41 % of the roots'), so the products of the
+        # composition run over their nonzeros only
         self.functions = [
-            ca.Function("ocp_rhs", [z, w, u, cd], [f, ca.densify(ca.jacobian(f, y))]),
-            ca.Function("ocp_node", [z, w, cd, cp], [node, ca.densify(ca.jacobian(node, y))]),
+            ca.Function("ocp_rhs", [z, w, u, cd], [f, ca.jacobian(f, y)]),
+            ca.Function("ocp_node", [z, w, cd, cp], [node, ca.jacobian(node, y)]),
             # gradient as [dr/dpx, dr/dpy, dl/dpx, dl/dpy]
             ca.Function("ocp_lane", [cp, px, py], [margins, ca.densify(ca.vec(jl.T))]),
-            ca.Function("ocp_roots", [z, w, cd, cp, v], [roots, ca.densify(ca.jacobian(roots, y))]),
+            ca.Function("ocp_roots", [z, w, cd, cp, v], [roots, ca.jacobian(roots, y)]),
             # values only (the stage value and the line searches need no Jacobians)
             ca.Function("ocp_rhs_value", [z, w, u, cd], [f]),
             ca.Function("ocp_node_value", [z, w, cd, cp], [node]),
@@ -94,8 +97,8 @@ def compose_stage(
     pieces: list[Any],
 ) -> dict[str, Any]:
     """``MX`` stage functions with the signatures of :class:`StageFunctions`' ``eval``,
-    ``gradient``, ``jacobian``, ``gauss_newton``, ``rti``, ``term_eval`` and
-    ``term_jacobian`` from the (compiled) ``pieces`` (order of :data:`PIECES`).
+    ``cost_eval``, ``constraint_eval``, ``gradient``, ``jacobian``, ``gauss_newton``, ``rti``,
+    ``term_eval`` and ``term_jacobian`` from the (compiled) ``pieces`` (order of :data:`PIECES`).
 
     ``sparsities``: the ``SX`` stage's ``jac``, ``gn`` and ``term_jac`` sparsity patterns (the
     outputs are their nonzeros in storage order).
@@ -128,8 +131,11 @@ def compose_stage(
 
     # RK4 with its forward sensitivity
     h = ds / substeps
-    zk, sk = z0, ca.MX(ca.DM(p0[:nz]))
-    dw = ca.DM(p0[nz:])
+    # (the constant maps as sparse matrices: a dense DM stores its zeros, and every product
+    # with it would run over them: 1.6x the stage's Jacobian arithmetic)
+    p0_s, p1_s = _sparse(p0), _sparse(p1)
+    zk, sk = z0, ca.MX(_sparse(p0[:nz]))
+    dw = _sparse(p0[nz:])
     uk = 0.0
     for _ in range(substeps):
         k1, j1 = rhs(zk, w, uk, cd0)
@@ -145,7 +151,7 @@ def compose_stage(
         uk = uk + 1.0 / substeps
     inv_sz = ca.DM(1.0 / sz)
     defect = (zk - z1) * inv_sz
-    j_defect = ca.mtimes(ca.diag(inv_sz), sk - ca.DM(p1[:nz]))
+    j_defect = ca.mtimes(ca.diag(inv_sz), sk - _sparse(p1[:nz]))
 
     def path(zn: Any, wn: Any, cd: Any, cp: Any) -> tuple[Any, Any]:
         """Path constraints at a node and their Jacobian with respect to ``[z, w]``."""
@@ -170,7 +176,7 @@ def compose_stage(
 
     path0, jp0 = path(z0, w, cd0, cp0)
     g = ca.vertcat(defect, path0)
-    j_g = ca.vertcat(j_defect, ca.mtimes(jp0, ca.DM(p0)))
+    j_g = ca.vertcat(j_defect, ca.mtimes(jp0, p0_s))
 
     # trapezoidal cost from the roots of the integrands
     group = np.zeros((len(ROOT_SIZES), sum(ROOT_SIZES)))
@@ -199,9 +205,9 @@ def compose_stage(
     # Gauss-Newton block (as StageFunctions: sqrt of each weight apart from sqrt(dt / 2))
     wr = ca.mtimes(gm_.T, ca.sqrt(wi))
     root_dt = ca.sqrt(0.5 * ca.fmax(dt, 1e-6))
-    d_root = ca.if_else(dt > 1e-6, 0.25 / root_dt, 0.0) * ca.DM(ddt).T
-    jres0 = ca.repmat(wr, 1, na) * (root_dt * ca.mtimes(jr0, ca.DM(p0)) + ca.mtimes(r0, d_root))
-    jres1 = ca.repmat(wr, 1, na) * (root_dt * ca.mtimes(jr1, ca.DM(p1)) + ca.mtimes(r1, d_root))
+    d_root = ca.if_else(dt > 1e-6, 0.25 / root_dt, 0.0) * _sparse(ddt[None, :])
+    jres0 = ca.repmat(wr, 1, na) * (root_dt * ca.mtimes(jr0, p0_s) + ca.mtimes(r0, d_root))
+    jres1 = ca.repmat(wr, 1, na) * (root_dt * ca.mtimes(jr1, p1_s) + ca.mtimes(r1, d_root))
     jres = ca.vertcat(jres0, jres1)
     gn = 2.0 * ca.mtimes(jres.T, jres)
 
@@ -223,6 +229,8 @@ def compose_stage(
     gn_nz = _pick(gn, sparsities["gn"])
     out = {
         "eval": ca.Function("stage", [a, q], [cost_value, g_value]),
+        "cost_eval": ca.Function("stage_cost", [a, q], [cost_value]),
+        "constraint_eval": ca.Function("stage_g", [a, q], [g_value]),
         "gradient": ca.Function("stage_grad", [a, q], [cost, grad]),
         "jacobian": ca.Function("stage_jac", [a, q], [g, jac_nz]),
         "gauss_newton": ca.Function("stage_gn", [a, q], [gn_nz]),
@@ -240,6 +248,17 @@ def compose_stage(
         "term_jac", [b, qt], [path_t, _pick(jt, sparsities["term_jac"])]
     )
     return out
+
+
+def _sparse(m: np.ndarray) -> Any:
+    """The constant matrix ``m`` as a ``DM`` holding its nonzero entries only."""
+    import casadi as ca
+
+    cols, rows = np.nonzero(m.T)  # column-major, the order of a DM's nonzeros
+    pattern = ca.Sparsity.triplet(
+        m.shape[0], m.shape[1], [int(r) for r in rows], [int(c) for c in cols]
+    )
+    return ca.DM(pattern, [float(v) for v in m[rows, cols]])
 
 
 def _pick(dense: Any, sparsity: Any) -> Any:
