@@ -75,10 +75,16 @@ def configure_numba() -> None:
       size"); the check itself, and the ``ValueError``, are unchanged.
     * the generated modules unliteral the arguments of calls between compiled functions (see
       :func:`_one_compilation_per_type`).
+    * roadtrain's functions are compiled without numba's C-callable ("cfunc") wrapper, which
+      only a first-class function value (``numba.types.FunctionType``) calls and roadtrain
+      never makes (:func:`_without_cfunc_wrapper`); the function itself is compiled as before.
+    * numba's compile flags compare and hash cheaper (:func:`_cheaper_flag_values`).
     """
     import numba.np.arrayobj as arrayobj
     from numba.extending import overload
 
+    _without_cfunc_wrapper()
+    _cheaper_flag_values()
     if getattr(arrayobj, "raise_with_shape_context", None) is None:
         return  # another numba: nothing to replace
 
@@ -93,6 +99,59 @@ def configure_numba() -> None:
         return impl
 
     arrayobj.raise_with_shape_context = shape_mismatch
+
+
+def _roadtrain_function(func: Any) -> bool:
+    """Whether ``func`` is roadtrain's (its own modules or the generated ones)."""
+    module = getattr(func, "__module__", None) or ""
+    return module == "roadtrain" or module.startswith(("roadtrain.", "roadtrain_jit_"))
+
+
+def _without_cfunc_wrapper() -> None:
+    """Compile roadtrain's functions with numba's ``no_cfunc_wrapper`` flag unless they set it.
+
+    numba lowers, next to each compiled function and its Python wrapper, a C-callable wrapper
+    for calls through a first-class function value; roadtrain calls its compiled functions by
+    name (and the C equations through an address, :func:`roadtrain.sim.fast_rhs.call_compiled`),
+    so the wrapper was lowered, optimised and cached for nothing: about 7 % of the CPU time of
+    a cold demo stage (issue 11). Functions of other packages keep numba's default.
+    """
+    from numba.core import dispatcher
+
+    compiler = getattr(dispatcher, "_FunctionCompiler", None)
+    original = getattr(compiler, "_customize_flags", None)
+    if original is None or getattr(original, "_roadtrain", False):
+        return  # another numba, or done
+
+    def customize_flags(self: Any, flags: Any) -> Any:
+        flags = original(self, flags)
+        if _roadtrain_function(self.py_func) and not flags.is_set("no_cfunc_wrapper"):
+            flags.no_cfunc_wrapper = True
+        return flags
+
+    customize_flags._roadtrain = True  # type: ignore[attr-defined]
+    compiler._customize_flags = customize_flags  # type: ignore[union-attr]
+
+
+def _cheaper_flag_values() -> None:
+    """Read all of a numba compile-flag set at once (``TargetConfig.values``).
+
+    numba hashes and compares the flags at every typing of a call (its implementation cache is
+    keyed by them): ``values`` read each of ~50 options through its property, about a tenth of
+    the pure-Python compile time. The same dictionary, from the set values and the defaults.
+    """
+    from numba.core import targetconfig
+
+    config = getattr(targetconfig, "TargetConfig", None)
+    if config is None or getattr(config.values, "_roadtrain", False):
+        return
+
+    def values(self: Any) -> dict[str, Any]:
+        get = self._values.get
+        return {name: get(name, option.default) for name, option in self.options.items()}
+
+    values._roadtrain = True  # type: ignore[attr-defined]
+    config.values = values
 
 
 def _one_compilation_per_type(dispatcher: Any) -> None:

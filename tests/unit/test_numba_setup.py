@@ -5,13 +5,17 @@
 * a callee that needs the literal value (an index into a heterogeneous tuple) still compiles,
   through numba's own rule;
 * a failed slice assignment in a compiled function still raises ``ValueError`` (the cheaper
-  message is numba's own wording for targets without strings).
+  message is numba's own wording for targets without strings);
+* roadtrain's functions are compiled without numba's C-callable wrapper, other packages' keep
+  it, and the flag sets compare and hash as numba's own ``values`` makes them.
 """
 
 from __future__ import annotations
 
+import numba
 import numpy as np
 import pytest
+from numba.core import compiler
 from numba.core import types as nbtypes
 
 from roadtrain import jit
@@ -65,3 +69,40 @@ def test_a_failed_slice_assignment_still_raises() -> None:
     assert _assign(np.zeros(3), np.ones(3)) == 3.0
     with pytest.raises(ValueError, match="cannot assign slice"):
         _assign(np.zeros(3), np.ones(4))
+
+
+def _has_cfunc_wrapper(dispatcher) -> bool:  # type: ignore[no-untyped-def]
+    (cres,) = dispatcher.overloads.values()
+    names = {f.name for f in cres.library._final_module.functions}
+    return cres.fndesc.llvm_cfunc_wrapper_name in names
+
+
+def _foreign(x):  # type: ignore[no-untyped-def]
+    return x + 1.0
+
+
+def test_roadtrain_functions_compile_without_the_cfunc_wrapper() -> None:
+    jit.configure_numba()
+    assert _column(np.array([2.0, 3.0]), 1) == 6.0
+    _column.dispatcher.recompile()  # compiled here (a warm disk cache would load it)
+    assert not _has_cfunc_wrapper(_column.dispatcher)
+    # a function of another package (module name not roadtrain's) keeps numba's default
+    _foreign.__module__ = "someone_else"
+    foreign = numba.njit(_foreign)
+    assert foreign(1.0) == 2.0
+    assert _has_cfunc_wrapper(foreign)
+
+
+def test_flag_values_are_numbas() -> None:
+    jit.configure_numba()
+    flags = compiler.Flags()
+    flags.nrt = True
+    flags.error_model = "numpy"
+    slow = {name: getattr(flags, name) for name in flags.options}
+    assert flags.values() == slow
+    twin = compiler.Flags()
+    twin.error_model = "numpy"
+    twin.nrt = True
+    assert twin == flags and hash(twin) == hash(flags)
+    twin.fastmath = True
+    assert twin != flags

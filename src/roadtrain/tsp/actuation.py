@@ -20,9 +20,9 @@ from roadtrain.driver import kernel as K
 from roadtrain.models.system import System
 from roadtrain.sim.controllers import (
     allocate_force,
-    no_update,
     tabulated_output,
     tabulated_params,
+    tabulated_update,
 )
 
 __all__ = ["allocate", "acceleration_request", "Actuation"]
@@ -80,10 +80,16 @@ def acceleration_request(row: FloatArray, inputs: FloatArray, speed: FloatArray)
 
 class Actuation:
     """The plant's in-loop controller: a zero-order hold of the requests of the present cycle
-    (a tabulated input table, :mod:`roadtrain.sim.controllers`)."""
+    (a tabulated input table, :mod:`roadtrain.sim.controllers`).
+
+    Its update is the tabulated inputs' own (:func:`~roadtrain.sim.controllers.tabulated_update`),
+    which does nothing for a table without a speed hold (:meth:`table`): the plant then runs on
+    the same compiled kernel as the tabulated inputs of :class:`~roadtrain.sim.Simulation` (the
+    PBS manoeuvres), one compilation for both on a fresh install (issue 11).
+    """
 
     output = tabulated_output
-    update = no_update
+    update = tabulated_update
 
     def __init__(self, n_inputs: int, n_axles: int) -> None:
         self.n_inputs = int(n_inputs)

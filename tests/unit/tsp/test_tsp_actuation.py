@@ -40,3 +40,18 @@ def test_requests_allocated_again_give_the_predicted_axle_forces(a_double, highw
     np.testing.assert_allclose(fx.sum(axis=1), force, rtol=1e-12)
     np.testing.assert_allclose(fx[0], force[0] * system.drive_weights, rtol=1e-12)
     np.testing.assert_allclose(fx[1], force[1] * system.brake_weights, rtol=1e-12)
+
+
+def test_the_plant_shares_the_tabulated_inputs_kernel():
+    """The plant's controller is the tabulated inputs' (one compiled kernel for the plant and
+    the PBS manoeuvres, issue 11); its update leaves the state alone (no speed hold)."""
+    from roadtrain.sim import controllers
+    from roadtrain.tsp.actuation import Actuation
+
+    actuation = Actuation(n_inputs=5, n_axles=3)
+    assert Actuation.output is controllers.TabulatedInputs.output
+    assert Actuation.update is controllers.TabulatedInputs.update
+    params = actuation.table(np.array([0.0, 0.1]), np.ones((2, 5)))
+    state = actuation.initial_state() + 0.25
+    Actuation.update(0.05, np.full(8, 3.0), params, state)
+    np.testing.assert_array_equal(state, [0.25])
