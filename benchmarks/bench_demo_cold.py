@@ -4,8 +4,9 @@ The main job (``roadtrain demo``) on a fresh install spends most of its time com
 each stage asked (default: the drive, the critical path) in a fresh process with empty compile
 caches, and prints its wall and CPU time, the number of numba compilations, and the largest ones
 (inclusive time, callees included). ``--prepared`` first runs the worker's head start
-(:func:`roadtrain.campaign.demo.prepare_drive`) in another fresh process on the same caches, as
-the demo does. CPU time is the figure to compare on a shared machine.
+(:func:`roadtrain.campaign.demo.prepare_drive`) in another fresh process on the same caches
+before the drive, and in the same process (untimed) before the PBS stage, as the demo's
+worker does. CPU time is the figure to compare on a shared machine.
 
     python benchmarks/bench_demo_cold.py [drive|pbs|cornering ...] [--prepared] [--top N]
 """
@@ -39,6 +40,9 @@ class Listener(event.Listener):
 event.register("numba:compile", Listener())
 from roadtrain.campaign.demo import DemoSettings, prepare_drive, run_stage
 
+if len(sys.argv) > 2:  # a head start first, in this process (the demo's worker)
+    prepare_drive(DemoSettings())
+    records.clear()
 wall, cpu = time.perf_counter(), time.process_time()
 if sys.argv[1] == "prepare":
     prepare_drive(DemoSettings())
@@ -50,13 +54,18 @@ print(json.dumps({"wall": time.perf_counter() - wall, "cpu": time.process_time()
 """
 
 
-def cold(stage: str, caches: str) -> dict[str, object]:
-    """Run ``stage`` in a fresh process on the compile caches under ``caches``."""
+def cold(stage: str, caches: str, after_head_start: bool = False) -> dict[str, object]:
+    """Run ``stage`` in a fresh process on the compile caches under ``caches`` (after the
+    worker's head start in the same process, untimed, if ``after_head_start``)."""
     env = dict(
         os.environ, ROADTRAIN_CACHE_DIR=f"{caches}/roadtrain", NUMBA_CACHE_DIR=f"{caches}/numba"
     )
     out = subprocess.run(
-        [sys.executable, "-c", _CHILD, stage], env=env, capture_output=True, text=True, check=True
+        [sys.executable, "-c", _CHILD, stage, *(["prepared"] if after_head_start else [])],
+        env=env,
+        capture_output=True,
+        text=True,
+        check=True,
     )
     result: dict[str, object] = json.loads(out.stdout.strip().splitlines()[-1])
     return result
@@ -75,7 +84,7 @@ def main() -> None:
                     f"  prepare_drive (worker): CPU {head['cpu']:6.1f} s, "
                     f"{head['compilations']} compilations"
                 )
-            r = cold(stage, caches)
+            r = cold(stage, caches, "--prepared" in sys.argv and stage == "pbs")
         print(
             f"  {stage}: wall {r['wall']:6.1f} s, CPU {r['cpu']:6.1f} s, "
             f"{r['compilations']} numba compilations; largest (inclusive wall):"
