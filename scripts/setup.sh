@@ -10,7 +10,9 @@
 # `pip config list`, which includes the PIP_* variables) and pip's resolution rule (the best
 # version over all indexes). ROADTRAIN_INSTALLER=pip, no pip to install uv with, or uv failing,
 # fall back to pip. Neither writes bytecode for the ~150 MB of library modules the job never
-# imports (Python compiles what it imports on first use).
+# imports; the install then byte-compiles what the main job imports (byte_compile below), since
+# with PYTHONDONTWRITEBYTECODE set Python never writes what it compiles on first use and every
+# run recompiled ~1,300 modules (about 7 s of CPU over the demo's two processes, issue 11).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 PYTHON=${PYTHON:-python3}
@@ -79,6 +81,27 @@ uv_install() {
     "${options[@]}" -e "$TARGET"
 }
 
+# The bytecode of what the main job imports, written whatever PYTHONDONTWRITEBYTECODE says:
+# numba and llvmlite whole (numba imports its modules lazily while it compiles), the rest by
+# importing the job's modules (no compilation, no cache written). About 4 s of CPU and 32 MB;
+# best effort (a failure only costs the run its first-use compilation).
+byte_compile() {
+  local site
+  site=$(.venv/bin/python -c 'import sysconfig; print(sysconfig.get_paths()["purelib"])') || return 0
+  env -u PYTHONDONTWRITEBYTECODE .venv/bin/python -m compileall -q -j 0 \
+    "$site/numba" "$site/llvmlite" >/dev/null 2>&1 || true
+  env -u PYTHONDONTWRITEBYTECODE .venv/bin/python -c '
+import importlib
+for name in ("roadtrain.cli.main", "roadtrain.campaign.demo", "roadtrain.viz.demo",
+             "roadtrain.tsp.scenarios", "roadtrain.tsp.loop", "roadtrain.pbs", "roadtrain.sim",
+             "roadtrain.models.two_track", "roadtrain.ocp", "roadtrain.ocp.gg"):
+    try:
+        importlib.import_module(name)
+    except ImportError:  # a build without that package
+        pass
+' >/dev/null 2>&1 || true
+}
+
 if [ "$INSTALLER" = uv ] && UV=$(uv_binary); then
   if ! uv_install "$UV"; then
     echo "setup: uv could not install roadtrain; falling back to pip" >&2
@@ -87,3 +110,4 @@ if [ "$INSTALLER" = uv ] && UV=$(uv_binary); then
 else
   pip_install
 fi
+byte_compile
