@@ -95,6 +95,7 @@ def candidate_kernel(predictor, x, state, users, *, repeats: int):  # type: igno
     _, _, rows, states, x0s, _ = predictor._prepare(Situation(x, state, users))
     wall: dict[bool, list[float]] = {False: [], True: []}
     cpu: dict[bool, list[float]] = {False: [], True: []}
+
     def run(parallel: bool) -> None:
         run_rows(
             predictor.system, rows, x0s, states.copy(), duration=cfg.horizon, dt=cfg.dt,

@@ -65,7 +65,13 @@ def _roll_to_dict(roll: RollProperties) -> dict[str, Any]:
 
 
 _UNIT_FIELDS = (
-    "mass", "yaw_inertia", "cog_x", "cog_height", "body_front", "body_rear", "body_width"
+    "mass",
+    "yaw_inertia",
+    "cog_x",
+    "cog_height",
+    "body_front",
+    "body_rear",
+    "body_width",
 )
 
 

@@ -28,8 +28,7 @@ INFO = standard_info(
     name="Acceleration capability (100 m from rest)",
     manoeuvre="quasi-static-acceleration-100m-v1",
     unit="s",
-    method="method: "
-    "OpenPBS Longitudinal (digest 3.2)",
+    method="method: OpenPBS Longitudinal (digest 3.2)",
 )
 
 

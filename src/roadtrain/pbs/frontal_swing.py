@@ -24,8 +24,7 @@ INFO = standard_info(
     name="Frontal swing",
     manoeuvre=LOW_SPEED_TURN_ID,
     unit="m",
-    method="method: working "
-    "form: excursion beyond the straight-running offset",
+    method="method: working form: excursion beyond the straight-running offset",
 )
 
 

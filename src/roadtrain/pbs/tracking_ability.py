@@ -39,8 +39,7 @@ INFO_TASP = standard_info(
     name="Tracking ability on a straight path",
     manoeuvre=MANOEUVRE_ID,
     unit="m",
-    method="method: without road "
-    "roughness; steady crab on crossfall, linear tyres",
+    method="method: without road roughness; steady crab on crossfall, linear tyres",
 )
 INFO_SLO = StandardInfo(
     standard="straight-line-offtracking",

@@ -28,8 +28,7 @@ INFO = standard_info(
     name="High-speed transient off-tracking",
     manoeuvre=LANE_CHANGE_ID,
     unit="m",
-    method="method: SAE J2179 lane change; "
-    "thesis section 4.4 and fig. 4.4",
+    method="method: SAE J2179 lane change; thesis section 4.4 and fig. 4.4",
 )
 
 

@@ -48,7 +48,6 @@ def test_skipping_straight_samples_gives_the_same_run_bit_for_bit(a_double):
     np.testing.assert_array_equal(states[0], states[1])
 
 
-
 def test_kernel_snapshot_equals_the_state_a_shorter_run_leaves():
     """``snapshot_step = k``: the controller state after output step ``k``'s update, bit for bit
     what a run of ``k`` steps leaves (RK4 and Heun, recorded or not); out of range: an error."""
@@ -62,9 +61,7 @@ def test_kernel_snapshot_equals_the_state_a_shorter_run_leaves():
 
     model = OneTrackModel(load_combination("a_double_6x4"))
     samples = RoadSamples.from_road(straight_road(3, length=800.0))
-    schedule = ModeSchedule.of(
-        (0.0, DriverMode.MAINTAIN_LANE), (0.5, DriverMode.LANE_CHANGE_LEFT)
-    )
+    schedule = ModeSchedule.of((0.0, DriverMode.MAINTAIN_LANE), (0.5, DriverMode.LANE_CHANGE_LEFT))
     driver = TwoPointDriver(model, samples, lane_id=-2, schedule=schedule)
     rows = np.stack([driver.params()] * 2)
     x0s = np.stack([driver.vehicle_state(20.0, station=100.0)] * 2)

@@ -12,10 +12,27 @@ def single_axle_train(cornering_coefficient: float = 5.5) -> Combination:
     """Truck (2 single axles) + dolly (1 axle) + semitrailer (1 axle): every unit has single
     axles, so the zero-slip points are the axles themselves (no axle-group scrub)."""
     tyre = LinearTyre(cornering_coefficient=cornering_coefficient)
-    truck = two_axle_unit("truck", UnitKind.RIGID_TRUCK, mass=15000.0, yaw_inertia=60000.0,
-                          cog_x=-2.0, wheelbase=5.0, tyre=tyre, body_front=1.4, body_rear=-7.0)
-    dolly = one_axle_unit("dolly", UnitKind.DOLLY, mass=2500.0, yaw_inertia=3000.0, cog_x=0.0,
-                          tyre=tyre, body_front=0.6, body_rear=-0.6)
+    truck = two_axle_unit(
+        "truck",
+        UnitKind.RIGID_TRUCK,
+        mass=15000.0,
+        yaw_inertia=60000.0,
+        cog_x=-2.0,
+        wheelbase=5.0,
+        tyre=tyre,
+        body_front=1.4,
+        body_rear=-7.0,
+    )
+    dolly = one_axle_unit(
+        "dolly",
+        UnitKind.DOLLY,
+        mass=2500.0,
+        yaw_inertia=3000.0,
+        cog_x=0.0,
+        tyre=tyre,
+        body_front=0.6,
+        body_rear=-0.6,
+    )
     trailer = one_axle_unit("semitrailer", UnitKind.SEMITRAILER, mass=20000.0,
                             yaw_inertia=250000.0, cog_x=3.5, tyre=tyre, body_front=9.0,
                             body_rear=-2.0)  # fmt: skip
@@ -50,8 +67,17 @@ def rigid_truck(front_stiffness: float, rear_stiffness: float) -> Combination:
 def tractor_semitrailer_single_axles() -> Combination:
     """Tractor (2 single axles) + semitrailer (1 axle), for tractrix checks."""
     tyre = LinearTyre()
-    tractor = two_axle_unit("tractor", UnitKind.TRACTOR, mass=8000.0, yaw_inertia=25000.0,
-                            cog_x=-1.5, wheelbase=3.8, tyre=tyre, body_front=1.4, body_rear=-5.0)
+    tractor = two_axle_unit(
+        "tractor",
+        UnitKind.TRACTOR,
+        mass=8000.0,
+        yaw_inertia=25000.0,
+        cog_x=-1.5,
+        wheelbase=3.8,
+        tyre=tyre,
+        body_front=1.4,
+        body_rear=-5.0,
+    )
     trailer = one_axle_unit("semitrailer", UnitKind.SEMITRAILER, mass=30000.0,
                             yaw_inertia=400000.0, cog_x=4.0, tyre=tyre, body_front=9.5,
                             body_rear=-3.0)  # fmt: skip

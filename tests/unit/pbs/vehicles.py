@@ -47,8 +47,17 @@ def rigid_truck(longitudinal: LongitudinalParameters | None = None) -> Combinati
 def single_axle_semi() -> Combination:
     """Two-axle tractor (L = 3.7 m, fifth wheel 0.3 m ahead of the rear axle) and a one-axle
     semitrailer (kingpin 7.8 m ahead of its axle): the digest 6 item 3 example geometry."""
-    tractor = two_axle_unit("tractor", UnitKind.TRACTOR, mass=8000.0, yaw_inertia=25000.0,
-                            cog_x=-1.2, wheelbase=3.7, tyre=TYRE, body_front=1.2, body_rear=-4.8)
+    tractor = two_axle_unit(
+        "tractor",
+        UnitKind.TRACTOR,
+        mass=8000.0,
+        yaw_inertia=25000.0,
+        cog_x=-1.2,
+        wheelbase=3.7,
+        tyre=TYRE,
+        body_front=1.2,
+        body_rear=-4.8,
+    )
     trailer = one_axle_unit("semitrailer", UnitKind.SEMITRAILER, mass=25000.0,
                             yaw_inertia=350000.0, cog_x=3.0, cog_height=1.8, tyre=TYRE,
                             body_front=8.8, body_rear=-2.5)  # fmt: skip

@@ -39,10 +39,7 @@ def test_threaded_and_serial_candidates_agree_bit_for_bit(a_double, highway_3):
     np.testing.assert_array_equal(a.margins.values, b.margins.values)
 
 
-
-def test_next_states_taken_inside_the_horizon_run_equal_a_separate_cycle_run(
-    a_double, highway_3
-):
+def test_next_states_taken_inside_the_horizon_run_equal_a_separate_cycle_run(a_double, highway_3):
     """The driver state the loop carries on, snapshotted inside the horizon run, is bit for bit
     the state a separate run of one control cycle leaves (the run it replaces), also from a
     mid-manoeuvre state at t0 > 0."""
